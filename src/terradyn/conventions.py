@@ -1,0 +1,214 @@
+"""The one place where terradyn's angle and sign conventions live.
+
+Frame
+-----
+Fixed frame: ``x`` along travel, ``z`` up, the free surface at
+``surface_height`` (default 0); depth = ``max(0, surface_height - z)``.
+2D bodies live in the x-z plane.  Rotation angles and angular velocities in
+that plane are counter-clockwise as seen with ``x`` to the right and ``z`` up
+(a rotation about ``-y``); a 2D moment ``M = r_x F_z - r_z F_x`` has the same
+sense.
+
+Li et al. (2013) angles, per element
+------------------------------------
+``e`` is the unit horizontal vector along the horizontal part of the element's
+velocity.  The intrusion angle ``gamma`` in [-pi/2, pi/2] is defined by::
+
+    velocity direction = cos(gamma) e - sin(gamma) z        (gamma = +pi/2: straight down)
+
+and the attack angle ``beta`` in (-pi/2, pi/2] by the plate tangent::
+
+    tangent = cos(beta) e + sin(beta) z                     (beta > 0: rises toward e)
+
+The stress on the element's leading face is ``depth * (alpha_z z - alpha_x e)``:
+``alpha_z > 0`` supports the body, ``alpha_x > 0`` is drag.  (Li, Zhang and
+Goldman 2013, Science 339:1408; summarised in ``docs/model.md``.)
+
+Ties, decided once
+------------------
+* Vertical motion: when ``|v_x| <= VERTICAL_TOLERANCE * |v|`` the velocity is
+  treated as exactly vertical (``gamma = +-pi/2`` exactly), and ``e`` is taken
+  along the horizontal part of the element's normal; if that is also zero
+  (a horizontal face), ``e = +x``.  This is the rule of 3D-RFT (Agarwal et al.
+  2023) brought to 2D, and it makes mirrored bodies feel mirrored forces.
+* Vertical faces: ``beta`` is folded into (-pi/2, pi/2], so a vertical face
+  has ``beta = +pi/2`` exactly (the law is pi-periodic in ``beta``, so the
+  choice of sign never changes a stress).
+* Faces parallel to the motion: a face of a closed body is *leading* only when
+  ``n . v > PARALLEL_TOLERANCE * |v|``.  A face parallel to its motion (within
+  the tolerance) carries no stress.  The tolerance is far above rounding error
+  (``cos(pi/2)`` is 6e-17) and far below any physical tilt, so both walls of a
+  box, or a mirrored pair of spline segments, are treated alike.
+* Two-sided (open, thin) profiles: every element is a thin plate whose leading
+  side is the one facing its motion; such an element always carries stress,
+  also when it is edge-on (Li's ``beta = gamma`` plates were measured, and
+  give non-zero stresses).
+* Faces that lead while pointing upward (for example the top of a body moving
+  up, or a face under an overhang moving sideways) use the same law with the
+  same angle map; no special case.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = [
+    "CM",
+    "N_PER_CM3",
+    "PARALLEL_TOLERANCE",
+    "VERTICAL_TOLERANCE",
+    "depth_below",
+    "fold_attack_angle",
+    "intrusion_angles",
+    "is_leading",
+    "stress_direction_2d",
+]
+
+#: relative tolerance of the leading-face test ``n . v > tol * |v|`` [-]
+PARALLEL_TOLERANCE = 1e-9
+#: relative tolerance below which a horizontal velocity part counts as zero [-]
+VERTICAL_TOLERANCE = 1e-9
+
+#: one centimetre [m]
+CM = 0.01
+#: one N/cm^3 expressed in N/m^3
+N_PER_CM3 = 1.0e6
+
+
+def fold_attack_angle(angle):
+    """Fold an attack angle onto (-pi/2, pi/2] using the law's pi-periodicity.
+
+    Parameters
+    ----------
+    angle : array_like
+        Attack angle [rad], any value.
+
+    Returns
+    -------
+    numpy.ndarray
+        The same line orientation as an angle in (-pi/2, pi/2] [rad].
+
+    Examples
+    --------
+    >>> float(fold_attack_angle(np.pi))
+    0.0
+    >>> float(fold_attack_angle(-np.pi / 2)) == np.pi / 2
+    True
+    """
+    angle = np.asarray(angle, dtype=float)
+    return np.pi / 2 - np.mod(np.pi / 2 - angle, np.pi)
+
+
+def depth_below(heights, surface_height=0.0):
+    """Depth below the free surface, zero above it.
+
+    Parameters
+    ----------
+    heights : array_like
+        Vertical coordinate ``z`` [m].
+    surface_height : float, optional
+        Height of the free surface [m].
+
+    Returns
+    -------
+    numpy.ndarray
+        ``max(0, surface_height - z)`` [m]; NaN stays NaN.
+    """
+    depth = surface_height - np.asarray(heights, dtype=float)
+    return np.where(depth > 0, depth, np.where(np.isnan(depth), np.nan, 0.0))
+
+
+def _horizontal_sign(normals, velocities):
+    """Sign (+1/-1) of the unit horizontal vector ``e`` per element (2D)."""
+    vx = velocities[..., 0]
+    speed = np.hypot(velocities[..., 0], velocities[..., 1])
+    vertical = np.abs(vx) <= VERTICAL_TOLERANCE * speed
+    nx = normals[..., 0]
+    from_normal = np.where(np.abs(nx) > VERTICAL_TOLERANCE, np.sign(nx), 1.0)
+    return np.where(vertical, from_normal, np.sign(vx)), vertical, speed
+
+
+def intrusion_angles(normals, velocities):
+    """Map per-element normals and velocities to Li's (beta, gamma) and ``e``.
+
+    This is the only function in terradyn that turns geometry and motion into
+    the angles of a 2D stress law; the module docstring states its rules.
+
+    Parameters
+    ----------
+    normals : array_like, shape (..., 2)
+        Unit normals in the x-z plane (outward for closed bodies) [-].
+    velocities : array_like, shape (..., 2)
+        Element velocities in the x-z plane [m/s] (any positive scale).
+
+    Returns
+    -------
+    attack_angle : numpy.ndarray, shape (...)
+        ``beta`` in (-pi/2, pi/2] [rad].
+    intrusion_angle : numpy.ndarray, shape (...)
+        ``gamma`` in [-pi/2, pi/2] [rad].
+    horizontal_sign : numpy.ndarray, shape (...)
+        ``+1`` if ``e = +x``, ``-1`` if ``e = -x``.
+
+    Examples
+    --------
+    A horizontal plate pushed straight down has beta = 0, gamma = 90 deg:
+
+    >>> b, g, s = intrusion_angles([0.0, -1.0], [0.0, -1.0])
+    >>> float(np.degrees(b)), float(np.degrees(g)), float(s)
+    (0.0, 90.0, 1.0)
+    """
+    normals = np.asarray(normals, dtype=float)
+    velocities = np.asarray(velocities, dtype=float)
+    sign, vertical, _ = _horizontal_sign(normals, velocities)
+    v_e = np.where(vertical, 0.0, velocities[..., 0] * sign)
+    gamma = np.arctan2(-velocities[..., 1], v_e)
+    n_e = normals[..., 0] * sign
+    # tangent = (-n_z, n_e) in (e, z): tan(beta) = -n_e / n_z
+    beta = fold_attack_angle(np.arctan2(-n_e, normals[..., 1]))
+    return beta, gamma, sign
+
+
+def is_leading(normals, velocities, *, two_sided=False):
+    """Leading-face test with the documented parallel tolerance.
+
+    Parameters
+    ----------
+    normals : array_like, shape (..., 2)
+        Unit normals [-].
+    velocities : array_like, shape (..., 2)
+        Velocities [m/s].
+    two_sided : bool, optional
+        Thin open profiles lead on whichever side faces the motion, so every
+        moving element leads.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (...)
+    """
+    normals = np.asarray(normals, dtype=float)
+    velocities = np.asarray(velocities, dtype=float)
+    speed = np.hypot(velocities[..., 0], velocities[..., 1])
+    if two_sided:
+        return speed > 0
+    dot = np.sum(normals * velocities, axis=-1)
+    return dot > PARALLEL_TOLERANCE * speed
+
+
+def stress_direction_2d(alpha_x, alpha_z, horizontal_sign):
+    """Stress per unit depth in the fixed frame from the law's components.
+
+    Parameters
+    ----------
+    alpha_x, alpha_z : array_like
+        Law components [N/m^3].
+    horizontal_sign : array_like
+        Sign of ``e`` along ``x`` (from :func:`intrusion_angles`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2)
+        ``alpha_z z - alpha_x e`` as (x, z) components [N/m^3].
+    """
+    alpha_x = np.asarray(alpha_x, dtype=float)
+    return np.stack([-alpha_x * horizontal_sign, np.broadcast_to(alpha_z, alpha_x.shape)], axis=-1)

@@ -1,0 +1,112 @@
+"""THE CORE: element stresses and resultants, vectorised over any batch axes.
+
+The functions here trust their inputs (shapes as documented, unit normals,
+finite or deliberately NaN values); the friendly layer in
+:mod:`terradyn.simulate` validates.  NaN in gives NaN out.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from terradyn.conventions import intrusion_angles, is_leading, stress_direction_2d
+
+__all__ = ["element_stresses", "resultants", "stress_per_depth"]
+
+
+def stress_per_depth(normals, velocities, law, *, two_sided=False):
+    """Stress per unit depth of each element and whether it leads.
+
+    Parameters
+    ----------
+    normals : numpy.ndarray, shape (..., n, 2)
+        Unit normals in the fixed frame [-].
+    velocities : numpy.ndarray, shape (..., n, 2)
+        Element velocities [m/s] (broadcasting).
+    law : object with ``alpha(beta, gamma) -> (alpha_x, alpha_z)`` [N/m^3]
+    two_sided : bool
+        Thin open profiles: every moving element leads.
+
+    Returns
+    -------
+    per_depth : numpy.ndarray, shape (..., n, 2)
+        ``alpha_z z - alpha_x e`` in (x, z) [N/m^3], zero on trailing elements.
+    leading : numpy.ndarray of bool, shape (..., n)
+    """
+    normals, velocities = np.broadcast_arrays(
+        np.asarray(normals, dtype=float), np.asarray(velocities, dtype=float)
+    )
+    beta, gamma, sign = intrusion_angles(normals, velocities)
+    leading = is_leading(normals, velocities, two_sided=two_sided)
+    alpha_x, alpha_z = law.alpha(beta, gamma)
+    per_depth = stress_direction_2d(alpha_x, alpha_z, sign)
+    # multiply by the mask (not np.where) so that NaN inputs stay NaN
+    return per_depth * leading[..., None], leading
+
+
+def element_stresses(normals, velocities, depths, law, *, two_sided=False, active=None):
+    """Stress on each element: ``alpha(beta, gamma) * depth`` on leading,
+    submerged (and, if given, active) elements, zero elsewhere.
+
+    Parameters
+    ----------
+    normals : numpy.ndarray, shape (..., n, 2)
+        Unit normals [-].
+    velocities : numpy.ndarray, shape (..., n, 2)
+        Element velocities [m/s].
+    depths : numpy.ndarray, shape (..., n)
+        Depth of each element centre below the free surface, >= 0 [m].
+    law : stress law
+        ``alpha(beta, gamma) -> (alpha_x, alpha_z)`` [N/m^3].
+    two_sided : bool
+        See :func:`stress_per_depth`.
+    active : numpy.ndarray of bool, shape (..., n), optional
+        Extra mask, e.g. not screened by shadowing.
+
+    Returns
+    -------
+    stresses : numpy.ndarray, shape (..., n, 2)
+        (x, z) stress vectors [Pa].
+    leading : numpy.ndarray of bool, shape (..., n)
+
+    Examples
+    --------
+    >>> import terradyn as td
+    >>> law = td.materials.get("li2013-generic")
+    >>> s, lead = element_stresses([[0.0, -1.0]], [[0.0, -1.0]], [0.1], law)
+    >>> s.round(6).tolist()                     # 1 N/cm^3 * 10 cm = 1e5 Pa, upward
+    [[0.0, 100000.0]]
+    """
+    per_depth, leading = stress_per_depth(normals, velocities, law, two_sided=two_sided)
+    depths = np.asarray(depths, dtype=float)
+    weight = depths * (depths > 0)  # NaN * False is NaN: NaN depths stay NaN
+    if active is not None:
+        weight = weight * np.asarray(active)
+    return per_depth * weight[..., None], leading
+
+
+def resultants(stresses, areas, centres, point=(0.0, 0.0)):
+    """Net force and moment of element stresses.
+
+    Parameters
+    ----------
+    stresses : numpy.ndarray, shape (..., n, 2)
+        [Pa].
+    areas : numpy.ndarray, shape (..., n)
+        [m^2].
+    centres : numpy.ndarray, shape (..., n, 2)
+        Element centres [m], same frame as ``point``.
+    point : array_like, shape (..., 2)
+        Point the moment is taken about [m].
+
+    Returns
+    -------
+    force : numpy.ndarray, shape (..., 2)
+        (Fx, Fz) [N].
+    moment : numpy.ndarray, shape (...)
+        ``sum (r_x F_z - r_z F_x)`` [N m], counter-clockwise positive.
+    """
+    forces = np.asarray(stresses) * np.asarray(areas)[..., None]
+    r = np.asarray(centres) - np.asarray(point, dtype=float)[..., None, :]
+    moment = np.sum(r[..., 0] * forces[..., 1] - r[..., 1] * forces[..., 0], axis=-1)
+    return forces.sum(axis=-2), moment

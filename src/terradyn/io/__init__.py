@@ -1,0 +1,1 @@
+"""Files in and out; units are converted here and nowhere else."""

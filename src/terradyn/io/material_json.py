@@ -1,0 +1,149 @@
+"""Material JSON files.
+
+Format (version 1)::
+
+    {
+      "format": "terradyn-material", "version": 1,
+      "name": "li2013-generic",
+      "law": "fourier2d",
+      "units": "N/cm^3",
+      "coefficients": {"A": {"0,0": 0.206, "1,0": 0.169}, "B": {"1,1": 0.212}, ...},
+      "citation": "...", "notes": "...",
+      "gravity_m_s2": 9.81,
+      "provenance": {...}
+    }
+
+``coefficients`` maps a component (A, B, C, D) to ``"m,n": value``.  Units of
+the coefficients are one of :data:`STRESS_GRADIENT_UNITS`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from terradyn.io.atomic import write_text_atomic
+from terradyn.laws import LAW_KINDS
+from terradyn.material import EARTH_GRAVITY, Material
+
+__all__ = [
+    "STRESS_GRADIENT_UNITS",
+    "material_from_dict",
+    "material_to_dict",
+    "read_material",
+    "write_material",
+]
+
+#: accepted units of stress per unit depth, with their value in N/m^3
+STRESS_GRADIENT_UNITS = {"N/m^3": 1.0, "kN/m^3": 1.0e3, "N/cm^3": 1.0e6, "N/mm^3": 1.0e9}
+
+
+class MaterialFileError(ValueError):
+    """A material file that cannot be read; the message names file and field."""
+
+
+def _fail(source, message):
+    raise MaterialFileError(f"{source}: {message}")
+
+
+def material_from_dict(data, *, source="material"):
+    """Build a :class:`Material` from the JSON structure, checking every field."""
+    if not isinstance(data, dict):
+        _fail(source, "expected a JSON object at the top level")
+    law_kind = data.get("law")
+    if law_kind not in LAW_KINDS:
+        _fail(source, f"field 'law': unknown law {law_kind!r}; expected one of {sorted(LAW_KINDS)}")
+    units = data.get("units")
+    if units not in STRESS_GRADIENT_UNITS:
+        _fail(
+            source,
+            f"field 'units': unknown unit {units!r}; expected one of {list(STRESS_GRADIENT_UNITS)}",
+        )
+    name = data.get("name")
+    if not isinstance(name, str) or not name:
+        _fail(source, "field 'name': missing or not a non-empty string")
+    coefficients = data.get("coefficients")
+    if not isinstance(coefficients, dict) or not coefficients:
+        _fail(source, "field 'coefficients': missing or empty")
+    for component, entries in coefficients.items():
+        if not isinstance(entries, dict):
+            _fail(source, f"field 'coefficients.{component}': expected an object of 'm,n': value")
+        for key, value in entries.items():
+            where = f"field 'coefficients.{component}.{key}'"
+            if value is None:
+                _fail(source, f"{where}: missing value")
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                _fail(source, f"{where}: expected a number, got {value!r}")
+            if not math.isfinite(value):
+                _fail(source, f"{where}: not finite ({value!r})")
+    gravity = data.get("gravity_m_s2", EARTH_GRAVITY)
+    if (
+        isinstance(gravity, bool)
+        or not isinstance(gravity, int | float)
+        or not (math.isfinite(gravity) and gravity > 0)
+    ):
+        _fail(source, f"field 'gravity_m_s2': expected a positive number, got {gravity!r}")
+    try:
+        law = LAW_KINDS[law_kind].from_dict(coefficients, unit_scale=STRESS_GRADIENT_UNITS[units])
+    except ValueError as error:
+        _fail(source, f"field 'coefficients': {error}")
+    provenance = data.get("provenance", {})
+    if not isinstance(provenance, dict):
+        _fail(source, "field 'provenance': expected an object")
+    return Material(
+        name=name,
+        law=law,
+        citation=str(data.get("citation", "")),
+        notes=str(data.get("notes", "")),
+        gravity=float(gravity),
+        provenance=provenance,
+    )
+
+
+def material_to_dict(material, *, units="N/cm^3"):
+    """The JSON structure of a material, coefficients in ``units``."""
+    if units not in STRESS_GRADIENT_UNITS:
+        raise ValueError(
+            f"units: unknown unit {units!r}; expected one of {list(STRESS_GRADIENT_UNITS)}"
+        )
+    return {
+        "format": "terradyn-material",
+        "version": 1,
+        "name": material.name,
+        "law": material.law.kind,
+        "units": units,
+        "coefficients": material.law.to_dict(unit_scale=STRESS_GRADIENT_UNITS[units]),
+        "citation": material.citation,
+        "notes": material.notes,
+        "gravity_m_s2": material.gravity,
+        "provenance": dict(material.provenance),
+    }
+
+
+def read_material(path):
+    """Read a material JSON file.
+
+    Raises
+    ------
+    MaterialFileError
+        Naming the file and the offending field.
+    FileNotFoundError
+        If the file does not exist.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise FileNotFoundError(f"material file {path} does not exist") from None
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as error:
+        _fail(path, f"not valid JSON ({error.msg} at line {error.lineno})")
+    return material_from_dict(data, source=str(path))
+
+
+def write_material(material, path, *, units="N/cm^3"):
+    """Write a material as JSON, atomically.  Returns the path."""
+    text = json.dumps(material_to_dict(material, units=units), indent=2, allow_nan=False)
+    return write_text_atomic(path, text + "\n")

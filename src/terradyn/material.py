@@ -1,0 +1,76 @@
+"""The :class:`Material`: a stress law with its name, provenance and notes."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+import numpy as np
+
+__all__ = ["EARTH_GRAVITY", "Material"]
+
+#: standard gravity at which the published laws were measured [m/s^2]
+EARTH_GRAVITY = 9.81
+
+
+@dataclass(frozen=True)
+class Material:
+    """A granular or powder medium described by a stress law.
+
+    Parameters
+    ----------
+    name : str
+        Short identifier, e.g. ``"li2013-generic"``.
+    law : FourierLaw
+        The stress law; its coefficients are in N/m^3.
+    citation : str
+        Where the coefficients come from.
+    notes : str
+        Anything a user should know (uncertainty, scaling, synthetic origin).
+    gravity : float
+        Gravitational acceleration the law was measured at [m/s^2].
+    provenance : Mapping
+        Free-form, JSON-serialisable record (fit quality, data hash, date).
+
+    Examples
+    --------
+    >>> import terradyn as td
+    >>> m = td.materials.get("li2013-generic")
+    >>> ax, az = m.alpha(0.0, np.pi / 2)
+    >>> round(float(az) / 1e6, 6)        # N/cm^3
+    1.0
+    """
+
+    name: str
+    law: object
+    citation: str = ""
+    notes: str = ""
+    gravity: float = EARTH_GRAVITY
+    provenance: Mapping = field(default_factory=dict)
+
+    def __post_init__(self):
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"name: expected a non-empty string, got {self.name!r}")
+        if not hasattr(self.law, "alpha"):
+            raise TypeError(f"law: expected a stress law with .alpha(), got {type(self.law)}")
+        gravity = float(self.gravity)
+        if not np.isfinite(gravity) or gravity <= 0:
+            raise ValueError(f"gravity: expected a positive finite value [m/s^2], got {gravity}")
+        object.__setattr__(self, "gravity", gravity)
+        object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
+
+    def alpha(self, attack_angle, intrusion_angle):
+        """Stress per unit depth (alpha_x, alpha_z) [N/m^3] at beta, gamma [rad]."""
+        return self.law.alpha(attack_angle, intrusion_angle)
+
+    @property
+    def vertical_scale(self):
+        """``alpha_z`` of a horizontal plate pushed straight down [N/m^3]."""
+        return float(self.alpha(0.0, np.pi / 2)[1])
+
+    def save(self, path):
+        """Write this material as JSON (atomically); see ``docs/model.md``."""
+        from terradyn.io.material_json import write_material
+
+        return write_material(self, path)

@@ -1,0 +1,132 @@
+"""Named materials with their sources, and loading of material files.
+
+Every preset below is transcribed from the literature (see
+``docs/model.md``, section "Materials").  Values are given in N/cm^3 in the
+sources and converted to N/m^3 here.
+
+The cornstarch coefficients of the powder study (Kerimoglu et al.) are not
+published in machine-readable form; terradyn does not ship them and nothing
+here stands in for them.
+"""
+
+from __future__ import annotations
+
+from terradyn.conventions import N_PER_CM3
+from terradyn.io.material_json import read_material
+from terradyn.laws.fourier import FourierLaw
+from terradyn.material import Material
+
+__all__ = ["LI2013_GENERIC", "describe", "get", "load", "names"]
+
+#: dimensionless first-order coefficients of the generic law, Li, Zhang and
+#: Goldman (2013) Science 339:1408 (sum of the A/B terms is 1)
+LI2013_GENERIC = {
+    "A[0,0]": 0.206, "A[1,0]": 0.169, "B[1,1]": 0.212, "B[0,1]": 0.358, "B[-1,1]": 0.055,
+    "C[1,1]": -0.124, "C[0,1]": 0.253, "C[-1,1]": 0.007, "D[1,0]": 0.088,
+}  # fmt: skip
+
+_LI2013 = "Li, Zhang and Goldman (2013), Science 339:1408, doi:10.1126/science.1229163"
+
+_POPPY_LP = {
+    "A[0,0]": 0.051, "A[1,0]": 0.047, "B[1,1]": 0.053, "B[0,1]": 0.083, "B[-1,1]": 0.020,
+    "C[1,1]": -0.026, "C[0,1]": 0.057, "C[-1,1]": 0.000, "D[1,0]": 0.025,
+}  # fmt: skip
+_POPPY_CP = {
+    "A[0,0]": 0.094, "A[1,0]": 0.092, "B[1,1]": 0.092, "B[0,1]": 0.151, "B[-1,1]": 0.035,
+    "C[1,1]": -0.039, "C[0,1]": 0.086, "C[-1,1]": 0.018, "D[1,0]": 0.046,
+}  # fmt: skip
+
+
+def _generic(zeta):
+    zeta = float(zeta)
+    if not zeta > 0 or zeta != zeta or zeta == float("inf"):
+        raise ValueError(f"zeta: expected a positive finite scale [N/cm^3], got {zeta}")
+    return FourierLaw.from_mapping(LI2013_GENERIC, scale=zeta * N_PER_CM3)
+
+
+def _li2013_generic(zeta=1.0):
+    return Material(
+        name="li2013-generic",
+        law=_generic(zeta),
+        citation=_LI2013,
+        notes=f"generic first-order law scaled by zeta = {float(zeta):g} N/cm^3",
+        provenance={"zeta_N_cm3": float(zeta)},
+    )
+
+
+def _poppy(coefficients, name, packing):
+    return Material(
+        name=name,
+        law=FourierLaw.from_mapping(coefficients, scale=N_PER_CM3),
+        citation=f"{_LI2013} (as carried by public RFT code citing it)",
+        notes=(
+            f"poppy seeds, {packing} packed; nine-term fit; values as cited by public code, "
+            "not checked against the paper's supplement"
+        ),
+    )
+
+
+def _glass_beads(zeta=0.33):
+    return Material(
+        name="glass-beads",
+        law=_generic(zeta),
+        citation="Treers, Cao and Stuart (2021), IEEE RA-L 6(2), doi:10.1109/LRA.2021.3057052",
+        notes=f"Li 2013 generic law scaled by zeta = {float(zeta):g} N/cm^3",
+        provenance={"zeta_N_cm3": float(zeta)},
+    )
+
+
+_PRESETS = {
+    "li2013-generic": (_li2013_generic, "Li 2013 generic law, zeta N/cm^3 (default 1)"),
+    "poppy-lp": (lambda: _poppy(_POPPY_LP, "poppy-lp", "loosely"), "poppy seeds, loosely packed"),
+    "poppy-cp": (lambda: _poppy(_POPPY_CP, "poppy-cp", "closely"), "poppy seeds, closely packed"),
+    "glass-beads": (_glass_beads, "glass beads, 0.33 x generic (Treers et al. 2021)"),
+}
+
+
+def names():
+    """Names of the built-in materials."""
+    return tuple(_PRESETS)
+
+
+def describe():
+    """``[(name, summary, citation), ...]`` for every preset."""
+    return [(name, summary, get(name).citation) for name, (_, summary) in _PRESETS.items()]
+
+
+def get(name, *, zeta=None):
+    """A built-in material by name.
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`names`.
+    zeta : float, optional
+        Scale [N/cm^3] for the laws that are the generic law times zeta
+        (``li2013-generic``, ``glass-beads``).
+
+    Raises
+    ------
+    ValueError
+        For an unknown name (the message lists the valid ones) or a zeta given
+        for a material that has none.
+
+    Examples
+    --------
+    >>> m = get("li2013-generic", zeta=0.33)
+    >>> round(m.vertical_scale / 1e6, 6)
+    0.33
+    """
+    if name not in _PRESETS:
+        raise ValueError(f"material: unknown name {name!r}; expected one of {list(_PRESETS)}")
+    factory = _PRESETS[name][0]
+    if zeta is None:
+        return factory()
+    if name not in ("li2013-generic", "glass-beads"):
+        raise ValueError(f"zeta: material {name!r} is a full fit and takes no zeta")
+    return factory(zeta)
+
+
+def load(path):
+    """Read a material JSON file (see :mod:`terradyn.io.material_json`)."""
+    return read_material(path)
