@@ -16,7 +16,7 @@ from terradyn.io.material_json import read_material
 from terradyn.laws.fourier import FourierLaw
 from terradyn.material import Material
 
-__all__ = ["LI2013_GENERIC", "describe", "get", "load", "names"]
+__all__ = ["DEMO_POWDER", "LI2013_GENERIC", "describe", "get", "load", "names"]
 
 #: dimensionless first-order coefficients of the generic law, Li, Zhang and
 #: Goldman (2013) Science 339:1408 (sum of the A/B terms is 1)
@@ -76,11 +76,38 @@ def _glass_beads(zeta=0.33):
     )
 
 
+#: the synthetic "demo powder" law, dimensionless (times 0.25 N/cm^3).  INVENTED
+#: for demonstrations and tests: it mimics the qualitative findings of the
+#: powder study (relatively more horizontal resistance, flatter in beta than
+#: granular laws) and is NOT cornstarch or any measured medium.
+DEMO_POWDER = {
+    "A[0,0]": 0.30, "A[1,0]": 0.10, "B[1,1]": 0.18, "B[0,1]": 0.38, "B[-1,1]": 0.04,
+    "A[0,1]": 0.03,
+    "C[1,1]": -0.08, "C[0,1]": 0.42, "C[-1,1]": 0.01, "D[1,0]": 0.12, "C[1,0]": 0.02,
+}  # fmt: skip
+DEMO_POWDER_ZETA = 0.25  # N/cm^3
+
+
+def _demo_powder():
+    return Material(
+        name="demo-powder",
+        law=FourierLaw.from_mapping(DEMO_POWDER, scale=DEMO_POWDER_ZETA * N_PER_CM3),
+        citation="synthetic (terradyn); not a published or measured law",
+        notes=(
+            "SYNTHETIC demo powder: invented coefficients that mimic the qualitative findings "
+            "of Kerimoglu et al. (more horizontal resistance than granular media); "
+            "not cornstarch, not a measurement"
+        ),
+        provenance={"synthetic": True, "zeta_N_cm3": DEMO_POWDER_ZETA},
+    )
+
+
 _PRESETS = {
     "li2013-generic": (_li2013_generic, "Li 2013 generic law, zeta N/cm^3 (default 1)"),
     "poppy-lp": (lambda: _poppy(_POPPY_LP, "poppy-lp", "loosely"), "poppy seeds, loosely packed"),
     "poppy-cp": (lambda: _poppy(_POPPY_CP, "poppy-cp", "closely"), "poppy seeds, closely packed"),
     "glass-beads": (_glass_beads, "glass beads, 0.33 x generic (Treers et al. 2021)"),
+    "demo-powder": (_demo_powder, "SYNTHETIC demo powder (not cornstarch), 0.25 N/cm^3 scale"),
 }
 
 
