@@ -220,22 +220,22 @@ def outline(points, *, width, n_elements=None):
     Examples
     --------
     >>> square = outline([[0, 0], [0, 1], [1, 1], [1, 0]], width=1.0)   # clockwise in
-    >>> square.normals[0].tolist()                                    # bottom edge: down
+    >>> (square.normals[0] + 0.0).tolist()                            # bottom edge: down
     [0.0, -1.0]
     """
     width = _check_width(width)
     vertices = validate_points(points, closed=True)
-    area = signed_area(vertices)
-    if area == 0:
-        raise ValueError("points: the outline encloses no area")
-    if area < 0:
-        vertices = vertices[::-1]
     crossings = _crossing_pairs(vertices, closed=True)
     if crossings:
         raise ValueError(
-            f"points: the outline intersects itself; crossing segments (index pairs, "
-            f"counter-clockwise order) {crossings[:10]}"
+            "points: the outline intersects itself; crossing segments (segment i runs from "
+            f"point i to point i + 1) {crossings[:10]}"
         )
+    area = signed_area(vertices)
+    if area == 0:
+        raise ValueError("points: the outline encloses no area")
+    if area < 0:  # reverse, keeping the first point first
+        vertices = np.roll(vertices[::-1], 1, axis=0)
     if n_elements is not None:
         vertices = resample_points(vertices, n_elements, closed=True)
     return _elements_from_vertices(vertices, closed=True, width=width, two_sided=False)
