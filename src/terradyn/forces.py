@@ -74,7 +74,7 @@ def element_stresses(normals, velocities, depths, law, *, two_sided=False, activ
     >>> import terradyn as td
     >>> law = td.materials.get("li2013-generic")
     >>> s, lead = element_stresses([[0.0, -1.0]], [[0.0, -1.0]], [0.1], law)
-    >>> (s + 0.0).round(6).tolist()                     # 1 N/cm^3 * 10 cm = 1e5 Pa, upward
+    >>> (s.round(6) + 0.0).tolist()                     # 1 N/cm^3 * 10 cm = 1e5 Pa, upward
     [[0.0, 100000.0]]
     """
     per_depth, leading = stress_per_depth(normals, velocities, law, two_sided=two_sided)
