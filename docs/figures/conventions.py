@@ -38,7 +38,8 @@ axis.plot([0, 0.8], [0, 0], color="0.6", linewidth=0.8)
 axis.text(0.38, -0.2, "γ > 0", fontsize=10)
 stress = np.array([-0.294, 0.734])  # generic law at (30, 45) deg: -alpha_x e + alpha_z z
 axis.annotate("", xy=stress, xytext=(0, 0), arrowprops={**arrow, "color": "tab:blue"})
-axis.text(*(stress + [-0.9, 0.05]), "stress / depth\n= α_z z − α_x e", color="tab:blue", fontsize=9)
+label = "stress / depth\n= α_z z − α_x e"
+axis.text(*(stress + np.array([-0.9, 0.05])), label, color="tab:blue", fontsize=9)
 axis.set_aspect("equal")
 axis.set_xlim(-1.5, 2.0)
 axis.set_ylim(-1.3, 1.4)
