@@ -1,0 +1,125 @@
+"""Write an :class:`ExperimentDataset` as a folder in the format of ``docs/experiments.md``.
+
+The folder is written into a temporary sibling and moved into place at the
+end, so a failed write leaves nothing half-written.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from terradyn.experiments.reader import MANIFEST_NAME
+
+__all__ = ["write"]
+
+_MANIFEST_COLUMNS = (
+    "trial_id,file,kind,beta_deg,gamma_deg,speed_cm_s,plate_length_cm,plate_width_cm,"
+    "repeat,start_depth_cm,drag_depth_cm,depth_min_cm,depth_max_cm"
+)
+
+
+def _g(value, digits=10):
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    return f"{value:.{digits}g}"
+
+
+def _manifest_text(dataset):
+    lines = [f"# {key}: {value}" for key, value in dataset.metadata.items()]
+    lines.append(_MANIFEST_COLUMNS)
+    for trial in dataset.trials:
+        low, high = trial.depth_window if trial.depth_window else (None, None)
+        cm = 100.0
+        fields = [
+            trial.trial_id,
+            trial.file or f"{trial.trial_id}.csv",
+            trial.kind,
+            _g(math.degrees(trial.attack_angle)),
+            _g(math.degrees(trial.intrusion_angle)),
+            _g(trial.speed * cm),
+            _g(trial.plate_length * cm),
+            _g(trial.plate_width * cm),
+            str(trial.repeat),
+            _g(trial.start_depth * cm) if not trial.is_drag else "",
+            _g(None if trial.drag_depth is None else trial.drag_depth * cm),
+            _g(None if low is None else low * cm),
+            _g(None if high is None else high * cm),
+        ]
+        lines.append(",".join(fields))
+    return "\n".join(lines) + "\n"
+
+
+def _trial_text(trial):
+    columns = [trial.time, trial.force[:, 0], trial.force[:, 1]]
+    header = "time_s,fx_N,fz_N"
+    formats = ["%.9g", "%.6g", "%.6g"]
+    if trial.measured_depth is not None:
+        columns.append(trial.measured_depth * 100.0)
+        header += ",depth_cm"
+        formats.append("%.7g")
+    buffer = io.StringIO()
+    np.savetxt(buffer, np.column_stack(columns), fmt=formats, delimiter=",", header=header,
+               comments="")  # fmt: skip
+    return buffer.getvalue()
+
+
+def write(dataset, folder, *, overwrite=False, progress=None):
+    """Write a dataset folder: ``manifest.csv`` plus one CSV per trial.
+
+    Parameters
+    ----------
+    dataset : ExperimentDataset
+    folder : str or path
+        Target folder; it must not exist (or be empty) unless ``overwrite``.
+    overwrite : bool
+        Replace an existing folder.
+    progress : callable, optional
+        Wraps the iterable of trials (for example ``tqdm.tqdm``).
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+
+    Raises
+    ------
+    FileExistsError
+        If ``folder`` exists, is not empty and ``overwrite`` is False.
+    """
+    folder = Path(folder)
+    if folder.exists() and (not folder.is_dir() or any(folder.iterdir())) and not overwrite:
+        raise FileExistsError(f"folder: {folder} exists and is not empty (use overwrite)")
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    temporary = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".tmp", dir=folder.parent))
+    try:
+        names = set()
+        trials = dataset.trials if progress is None else progress(dataset.trials)
+        for trial in trials:
+            name = trial.file or f"{trial.trial_id}.csv"
+            if name in names or Path(name).name != name or name == MANIFEST_NAME:
+                raise ValueError(f"dataset: trial {trial.trial_id!r} has an unusable file {name!r}")
+            names.add(name)
+            (temporary / name).write_text(_trial_text(trial), encoding="utf-8")
+        (temporary / MANIFEST_NAME).write_text(_manifest_text(dataset), encoding="utf-8")
+        if folder.exists():
+            old = Path(
+                tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".old", dir=folder.parent)
+            )
+            os.replace(folder, old / "data")
+            os.replace(temporary, folder)
+            shutil.rmtree(old)
+        else:
+            os.replace(temporary, folder)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            shutil.rmtree(temporary)
+        raise
+    return folder
