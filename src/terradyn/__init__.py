@@ -10,7 +10,7 @@ Quick start
 47.5
 """
 
-from terradyn import conventions, geometry, kinematics, laws, materials
+from terradyn import conventions, experiments, fitting, geometry, kinematics, laws, materials
 from terradyn.forces import element_stresses, resultants
 from terradyn.material import Material
 from terradyn.simulate import ForceHistory, force_vs_depth, simulate
@@ -23,6 +23,8 @@ __all__ = [
     "__version__",
     "conventions",
     "element_stresses",
+    "experiments",
+    "fitting",
     "force_vs_depth",
     "geometry",
     "kinematics",

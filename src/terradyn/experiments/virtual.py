@@ -213,7 +213,12 @@ def simulate_experiment(
     trials = []
     cells = [(b, g) for g in protocol.intrusion_angles for b in protocol.attack_angles]
     for beta, gamma in cells if progress is None else progress(cells):
-        body = plate(length=protocol.plate_length, width=protocol.plate_width, attack_angle=beta)
+        # the same plate line, traversed so that its normal has n_x >= 0: then
+        # terradyn takes e = +x also for vertical motion, the lab x axis of the
+        # data format (a law without the mirror symmetry would otherwise be
+        # evaluated at (-beta, pi - gamma) for beta < 0, gamma = pi/2)
+        turned = beta + math.pi if beta < 0 else beta
+        body = plate(length=protocol.plate_length, width=protocol.plate_width, attack_angle=turned)
         reach = half * abs(math.sin(beta))  # centre to lowest point, vertically
         direction = np.array([math.cos(gamma), -math.sin(gamma)])
         beta_deg, gamma_deg = round(math.degrees(beta), 6), round(math.degrees(gamma), 6)
@@ -236,7 +241,12 @@ def simulate_experiment(
                 start_depth = 0.0
                 ramp = 1.0 - np.exp(-travel / DRAG_TRANSIENT)
             lowest = centre + reach
-            history = force_vs_depth(body, material, gamma=gamma, depths=np.maximum(lowest, 0.0))
+            # a flat plate cannot screen itself; shadowing=False also avoids the tie of
+            # an edge-on plate (beta = -gamma), whose collinear elements would
+            # otherwise screen one another
+            history = force_vs_depth(
+                body, material, gamma=gamma, depths=np.maximum(lowest, 0.0), shadowing=False
+            )
             layers = _layers(centre, lowest, protocol, surface_layer, bottom_layer)
             law_force = history.force * (layers * ramp)[:, None]
             cohesive = -cohesive_offset * history.area[:, None] * direction * ramp[:, None]

@@ -1,0 +1,34 @@
+"""Plate experiments to a fitted stress law, with uncertainty.
+
+>>> import terradyn as td
+>>> data = td.experiments.read(td.experiments.DEMO_PLATES)          # doctest: +SKIP
+>>> table = td.fitting.alpha_table(data)                            # doctest: +SKIP
+>>> fit = td.fitting.fit_law(table, terms="full")                   # doctest: +SKIP
+"""
+
+from terradyn.fitting.fourier_fit import FitResult, fit_law, undetermined_terms
+from terradyn.fitting.lines import LineFit, fit_line
+from terradyn.fitting.processing import (
+    DEFAULT_DEPTH_WINDOW,
+    DEFAULT_STEADY_FRACTION,
+    MIN_SAMPLES,
+    alpha_table,
+    plate_stress,
+)
+from terradyn.fitting.table import AlphaTable, read_alpha_table, write_alpha_table
+
+__all__ = [
+    "DEFAULT_DEPTH_WINDOW",
+    "DEFAULT_STEADY_FRACTION",
+    "MIN_SAMPLES",
+    "AlphaTable",
+    "FitResult",
+    "LineFit",
+    "alpha_table",
+    "fit_law",
+    "fit_line",
+    "plate_stress",
+    "read_alpha_table",
+    "undetermined_terms",
+    "write_alpha_table",
+]
