@@ -286,6 +286,7 @@ def simulate_experiment(
     name = getattr(material, "name", type(material).__name__)
     metadata = {
         "synthetic": "true",
+        "note": "SYNTHETIC data made from a known law by terradyn; not a measurement of any medium",
         "description": "virtual plate experiments made by terradyn.experiments.simulate_experiment",
         "law": name,
         "cohesive_offset_Pa": f"{cohesive_offset:g}",

@@ -208,9 +208,15 @@ def alpha_table(
     width = max(len(units[c]) for c in cells)
     repeats = {
         name: np.full((len(cells), width), np.nan)
-        for name in ("alpha_x", "alpha_z", "intercept_x", "intercept_z", "r_squared_x",
-                     "r_squared_z")
-    }  # fmt: skip
+        for name in (
+            "alpha_x",
+            "alpha_z",
+            "intercept_x",
+            "intercept_z",
+            "r_squared_x",
+            "r_squared_z",
+        )
+    }
     for i, cell in enumerate(cells):
         for j, repeat in enumerate(sorted(units[cell])):
             line = units[cell][repeat]

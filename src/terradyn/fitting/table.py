@@ -205,8 +205,10 @@ def write_alpha_table(table, path):
     writer.writerow(header)
     counts = table.trial_count
     for cell in range(len(table)):
-        row = [_format(math.degrees(table.attack_angle[cell])),
-               _format(math.degrees(table.intrusion_angle[cell]))]  # fmt: skip
+        row = [
+            _format(math.degrees(table.attack_angle[cell])),
+            _format(math.degrees(table.intrusion_angle[cell])),
+        ]
         for name, (_, scale) in QUANTITIES.items():
             row += [_format(table.mean(name)[cell] / scale), _format(table.std(name)[cell] / scale)]
         row.append(str(int(counts[cell])))

@@ -1,0 +1,65 @@
+"""``terradyn compare``: two stress laws side by side."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+
+from terradyn.cli.lawarg import report_folder, resolve_law
+from terradyn.fitting.compare import horizontal_vertical_ratio, scaled_coefficients
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "compare",
+        help="compare two stress laws (ratios, scaled coefficients, heatmaps)",
+        description="Print each law's horizontal-to-vertical ratio alpha_x(90 deg, 0) / "
+        "alpha_z(0, 90 deg) and its Fourier coefficients scaled by alpha_z(0, 90 deg); with -o "
+        "write heatmaps of both laws and their difference, a scaled-coefficient bar chart "
+        "and a CSV.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    parser.add_argument("first", metavar="LAW", help="preset name or material JSON")
+    parser.add_argument("second", metavar="LAW", help="preset name or material JSON")
+    parser.add_argument("-o", "--output", metavar="DIR", help="folder for figures and CSV")
+    parser.set_defaults(handler=run)
+
+
+def _table(first, second):
+    a, b = scaled_coefficients(first), scaled_coefficients(second)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["term", f"{first.name}_scaled", f"{second.name}_scaled"])
+    for term in a:
+        writer.writerow([term, f"{a[term]:.6g}", f"{b[term]:.6g}"])
+    writer.writerow(
+        [
+            "horizontal_vertical_ratio",
+            f"{horizontal_vertical_ratio(first):.6g}",
+            f"{horizontal_vertical_ratio(second):.6g}",
+        ]
+    )
+    return buffer.getvalue()
+
+
+def run(args):
+    first = resolve_law(args.first, option="first LAW")
+    second = resolve_law(args.second, option="second LAW")
+    text = _table(first, second)
+    if args.output:
+        from terradyn.plotting import fitting as figures
+        from terradyn.plotting._backend import save
+
+        with report_folder(args.output) as folder:
+            (folder / "scaled_coefficients.csv").write_text(text, encoding="utf-8")
+            save(figures.plot_law_comparison(first, second), folder / "law_maps.png")
+            save(figures.plot_scaled_coefficients([first, second]), folder / "coefficients.png")
+    for material in (first, second):
+        print(
+            f"{material.name}: alpha_x(90,0)/alpha_z(0,90) = "
+            f"{horizontal_vertical_ratio(material):.4f}"
+        )
+    print(text.rstrip())
+    if args.output:
+        print(f"wrote {args.output}")

@@ -1,0 +1,128 @@
+"""``terradyn fit``: plate experiments to a fitted Fourier law (Material JSON)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from terradyn import experiments, fitting
+from terradyn.cli.lawarg import report_folder
+from terradyn.conventions import CM, N_PER_CM3
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "fit",
+        help="fit a stress law to plate-intrusion experiments",
+        description="Read a plate-experiment folder (manifest.csv + trial CSVs, see "
+        "docs/experiments.md), compute the alpha table (rod-only runs subtracted, divided by the "
+        "plate area, straight lines of stress against depth) and fit a Fourier law by least "
+        "squares with standard errors and bootstrap intervals. Writes the law as Material JSON "
+        "(usable by 'terradyn force --material').",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    parser.add_argument("data", metavar="DATA", help="dataset folder")
+    parser.add_argument("-o", "--output", required=True, help="material JSON to write")
+    parser.add_argument("--report", metavar="DIR", help="folder for the alpha table and figures")
+    parser.add_argument(
+        "--terms", default="full", help="'full' (18 terms), 'li2013' (9) or names 'A[0,0],B[0,1]'"
+    )
+    parser.add_argument("--name", default="fitted-law", help="name of the fitted material")
+    parser.add_argument("--depth-min-cm", type=float, default=3.0, help="shallowest centre depth")
+    parser.add_argument("--depth-max-cm", type=float, default=12.0, help="deepest centre depth")
+    parser.add_argument(
+        "--steady-fraction", type=float, default=0.5, help="steady part of horizontal drags"
+    )
+    parser.add_argument("--bootstrap", type=int, default=1000, help="bootstrap resamples")
+    parser.add_argument("--seed", type=int, default=0, help="bootstrap seed")
+    parser.add_argument(
+        "--nan", choices=experiments.NAN_POLICIES, default="drop", help="rows with missing values"
+    )
+    parser.set_defaults(handler=run)
+
+
+def _terms(text):
+    if text in ("full", "li2013"):
+        return text
+    # split on commas outside brackets: 'A[0,0],B[0,1]'
+    names, depth, current = [], 0, ""
+    for char in text:
+        depth += {"[": 1, "]": -1}.get(char, 0)
+        if char == "," and depth == 0:
+            names.append(current)
+            current = ""
+        else:
+            current += char
+    names.append(current)
+    return [name.strip() for name in names if name.strip()]
+
+
+def _summary(fit):
+    lines = [
+        f"cells: {len(fit.table)}, trials: {int(fit.table.trial_count.sum())}, "
+        f"terms: {len(fit.terms)}",
+        f"R^2 = {fit.r_squared:.5f} (x {fit.r_squared_x:.5f}, z {fit.r_squared_z:.5f}); "
+        f"RMSE = {fit.rmse / N_PER_CM3:.5f} N/cm^3",
+        f"{'term':9s} {'N/cm^3':>10s} {'std err':>10s} {'CI low':>10s} {'CI high':>10s}",
+    ]
+    for term in fit.terms:
+        low, high = fit.confidence_intervals[term]
+        lines.append(
+            f"{term:9s} {fit.coefficients[term] / N_PER_CM3:10.5f} "
+            f"{fit.standard_errors[term] / N_PER_CM3:10.5f} "
+            f"{low / N_PER_CM3:10.5f} {high / N_PER_CM3:10.5f}"
+        )
+    return "\n".join(lines)
+
+
+def _write_report(folder, data, table, fit):
+    from terradyn.plotting import fitting as figures
+    from terradyn.plotting._backend import save
+
+    table.save(folder / "alpha_table.csv")
+    (folder / "fit_summary.txt").write_text(_summary(fit) + "\n", encoding="utf-8")
+    (folder / "provenance.json").write_text(
+        json.dumps(dict(fit.material.provenance), indent=2) + "\n", encoding="utf-8"
+    )
+    plates = [t for t in data.plates() if not t.is_drag] or list(data.plates())
+    # the trial shown: the first plate trial at the cell closest to beta = 0, gamma = 90 deg
+    shown = min(plates, key=lambda t: (abs(t.attack_angle), abs(t.intrusion_angle - np.pi / 2)))
+    save(figures.plot_trial_forces(data, shown.trial_id), folder / "raw_forces.png")
+    save(
+        figures.plot_stress_lines(
+            data,
+            table,
+            attack_angle=shown.attack_angle,
+            intrusion_angle=shown.intrusion_angle,
+        ),
+        folder / "stress_vs_depth.png",
+    )
+    save(figures.plot_alpha_maps(table, fit.material), folder / "alpha_maps.png")
+    save(figures.plot_residuals(fit), folder / "residuals.png")
+    save(figures.plot_coefficients(fit), folder / "coefficients.png")
+
+
+def run(args):
+    output = Path(args.output)
+    if output.is_dir():
+        raise ValueError(f"-o/--output: {output} is a folder; expected a .json file path")
+    data = experiments.read(args.data, nan=args.nan)
+    table = fitting.alpha_table(
+        data,
+        depth_window=(args.depth_min_cm * CM, args.depth_max_cm * CM),
+        steady_fraction=args.steady_fraction,
+    )
+    fit = fitting.fit_law(
+        table, _terms(args.terms), bootstrap=args.bootstrap, seed=args.seed, name=args.name
+    )
+    if args.report:
+        with report_folder(args.report) as folder:
+            _write_report(folder, data, table, fit)
+            fit.material.save(output)
+    else:
+        fit.material.save(output)
+    print(_summary(fit))
+    print(f"wrote {output}" + (f" and report {args.report}" if args.report else ""))

@@ -1,0 +1,82 @@
+"""``terradyn simulate-experiment``: virtual plate experiments from a known law."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from terradyn import experiments
+from terradyn.cli.lawarg import progress, resolve_law
+from terradyn.conventions import CM
+
+
+def _angles(text, option):
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise ValueError(f"{option}: expected comma-separated degrees, got {text!r}") from None
+    if not values:
+        raise ValueError(f"{option}: expected at least one angle")
+    return tuple(math.radians(v) for v in values)
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "simulate-experiment",
+        help="write a virtual plate-experiment dataset made from a known law",
+        description="Run the powder study's plate protocol (plate 2.5 x 3.8 cm, 1 cm/s, 3 repeats, "
+        "container filled to 17 cm, drags at 3, 6, 9 cm) on LAW and write a dataset folder in the "
+        "format read by 'terradyn fit' (docs/experiments.md). "
+        "The data are SYNTHETIC and marked so.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    parser.add_argument("law", metavar="LAW", help="preset name or material JSON")
+    parser.add_argument("-o", "--output", required=True, help="dataset folder to write")
+    parser.add_argument("--beta-deg", default="-60,-30,0,30,60,90", help="attack angles")
+    parser.add_argument("--gamma-deg", default="0,30,60,90", help="intrusion angles")
+    parser.add_argument("--repeats", type=int, default=3, help="plate trials per cell")
+    parser.add_argument("--cohesive-offset-pa", type=float, default=0.0, help="cohesive stress")
+    parser.add_argument("--rod-drag-n-m", type=float, default=20.0, help="rod drag per depth")
+    parser.add_argument("--noise-n", type=float, default=0.05, help="sensor noise at 1 kHz")
+    parser.add_argument("--repeat-scatter", type=float, default=0.05, help="relative scatter")
+    parser.add_argument("--surface-layer-cm", type=float, default=2.0, help="0 turns it off")
+    parser.add_argument("--bottom-layer-cm", type=float, default=3.0, help="0 turns it off")
+    parser.add_argument("--output-rate-hz", type=float, default=1000.0, help="logged rate")
+    parser.add_argument("--seed", type=int, default=0, help="random seed")
+    parser.add_argument("--overwrite", action="store_true", help="replace an existing folder")
+    parser.set_defaults(handler=run)
+
+
+def run(args):
+    law = resolve_law(args.law)
+    protocol = experiments.StudyProtocol(
+        attack_angles=_angles(args.beta_deg, "--beta-deg"),
+        intrusion_angles=_angles(args.gamma_deg, "--gamma-deg"),
+        repeats=args.repeats,
+    )
+    data = experiments.simulate_experiment(
+        law,
+        protocol=protocol,
+        cohesive_offset=args.cohesive_offset_pa,
+        rod_drag=args.rod_drag_n_m,
+        noise=args.noise_n,
+        repeat_scatter=args.repeat_scatter,
+        surface_layer=args.surface_layer_cm * CM,
+        bottom_layer=args.bottom_layer_cm * CM,
+        output_rate=args.output_rate_hz,
+        seed=args.seed,
+        progress=lambda cells: progress(cells, description="simulating cells"),
+    )
+    try:
+        experiments.write(
+            data,
+            args.output,
+            overwrite=args.overwrite,
+            progress=lambda trials: progress(trials, description="writing trials"),
+        )
+    except FileExistsError as error:
+        raise ValueError(f"-o/--output: {error}") from None
+    print(
+        f"wrote {len(data.plates())} plate trials and {len(data.rods())} rod-only runs "
+        f"(SYNTHETIC, law {law.name}) to {args.output}"
+    )

@@ -1,0 +1,97 @@
+"""``terradyn validate``: a measured force-depth curve against the RFT prediction."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import math
+
+from terradyn import geometry
+from terradyn.cli.lawarg import report_folder, resolve_law
+from terradyn.conventions import CM
+from terradyn.experiments.curves import read_force_curve
+from terradyn.fitting.validation import validate_forces
+from terradyn.io.shapes import read_points
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "validate",
+        help="compare a measured force-depth curve with the RFT prediction",
+        description="Read a measured curve (CSV depth_cm,fx_N,fz_N; depth of the body's lowest "
+        "point, Fx along the horizontal direction of travel), predict it with "
+        "terradyn.force_vs_depth for the given body, law and gamma, and report RMSE, "
+        "normalised error (RMSE / max |measured|) and R^2 for Fx and Fz. With -o, write the "
+        "figure (measured solid, predicted dashed) and the predicted curve.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    parser.add_argument("measured", metavar="CSV", help="measured force-depth curve")
+    parser.add_argument("--law", required=True, help="preset name or material JSON")
+    parser.add_argument("--gamma-deg", type=float, required=True, help="intrusion angle")
+    shape = parser.add_mutually_exclusive_group(required=True)
+    shape.add_argument("--shape-csv", help="body points, header x_cm,z_cm (or x_m,z_m)")
+    shape.add_argument("--plate-length-cm", type=float, help="a flat plate of this length")
+    parser.add_argument("--closed", action="store_true", help="--shape-csv is a closed outline")
+    parser.add_argument("--attack-deg", type=float, default=0.0, help="attack angle of the plate")
+    parser.add_argument("--width-cm", type=float, default=3.8, help="out-of-plane width")
+    parser.add_argument("--no-shadowing", action="store_true", help="turn shadowing off")
+    parser.add_argument("-o", "--output", metavar="DIR", help="folder for figure and CSV")
+    parser.set_defaults(handler=run)
+
+
+def _body(args):
+    width = args.width_cm * CM
+    if args.plate_length_cm is not None:
+        return geometry.plate(
+            length=args.plate_length_cm * CM,
+            width=width,
+            attack_angle=math.radians(args.attack_deg),
+        )
+    points = read_points(args.shape_csv)
+    builder = geometry.outline if args.closed else geometry.polyline
+    return builder(points, width=width)
+
+
+def _prediction_csv(result):
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(
+        ["depth_cm", "fx_measured_N", "fz_measured_N", "fx_predicted_N", "fz_predicted_N"]
+    )
+    for depth, measured, predicted in zip(
+        result.depth, result.measured, result.predicted, strict=True
+    ):
+        writer.writerow([f"{depth / CM:.6g}", *(f"{v:.6g}" for v in (*measured, *predicted))])
+    return buffer.getvalue()
+
+
+def run(args):
+    if not math.isfinite(args.gamma_deg) or not -90 <= args.gamma_deg <= 90:
+        raise ValueError(f"--gamma-deg: expected an angle in [-90, 90], got {args.gamma_deg}")
+    law = resolve_law(args.law, option="--law")
+    body = _body(args)
+    depth, force = read_force_curve(args.measured)
+    result = validate_forces(
+        body,
+        law,
+        depth=depth,
+        force=force,
+        gamma=math.radians(args.gamma_deg),
+        shadowing=not args.no_shadowing,
+    )
+    if args.output:
+        from terradyn.plotting import fitting as figures
+        from terradyn.plotting._backend import save
+
+        with report_folder(args.output) as folder:
+            (folder / "prediction.csv").write_text(_prediction_csv(result), encoding="utf-8")
+            title = f"{args.measured} vs {law.name}, gamma = {args.gamma_deg:g} deg"
+            save(figures.plot_validation(result, title=title), folder / "validation.png")
+    for name in ("fx", "fz"):
+        print(
+            f"{name}: RMSE = {result.rmse[name]:.4g} N, normalised error = "
+            f"{result.normalised_error[name]:.4g}, R^2 = {result.r_squared[name]:.4f}"
+        )
+    if args.output:
+        print(f"wrote {args.output}")
