@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 
 from terradyn import experiments
 from terradyn.cli.lawarg import progress, resolve_law
@@ -32,7 +33,11 @@ def register(subparsers):
     )
     parser.add_argument("law", metavar="LAW", help="preset name or material JSON")
     parser.add_argument("-o", "--output", required=True, help="dataset folder to write")
-    parser.add_argument("--beta-deg", default="-60,-30,0,30,60,90", help="attack angles")
+    parser.add_argument(
+        "--beta-deg",
+        default="-60,-30,0,30,60,90",
+        help="attack angles (write --beta-deg=-60,... when the list starts with a minus)",
+    )
     parser.add_argument("--gamma-deg", default="0,30,60,90", help="intrusion angles")
     parser.add_argument("--repeats", type=int, default=3, help="plate trials per cell")
     parser.add_argument("--cohesive-offset-pa", type=float, default=0.0, help="cohesive stress")
@@ -49,6 +54,9 @@ def register(subparsers):
 
 def run(args):
     law = resolve_law(args.law)
+    output = Path(args.output)
+    if output.exists() and not args.overwrite and (not output.is_dir() or any(output.iterdir())):
+        raise ValueError(f"-o/--output: {output} exists and is not empty (use --overwrite)")
     protocol = experiments.StudyProtocol(
         attack_angles=_angles(args.beta_deg, "--beta-deg"),
         intrusion_angles=_angles(args.gamma_deg, "--gamma-deg"),

@@ -1,0 +1,92 @@
+"""Comparing media and the superposition check, against published and hand values."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import terradyn as td
+from terradyn.fitting.compare import horizontal_vertical_ratio, law_maps, scaled_coefficients
+from terradyn.fitting.validation import validate_forces
+
+
+def test_ratio_of_the_li_generic_law():
+    # literature.md s. 2: alpha_x(90, 0) = 0.3700 and alpha_z(0, 90) = 1 (zeta = 1)
+    assert horizontal_vertical_ratio(td.materials.get("li2013-generic")) == pytest.approx(
+        0.3700, abs=5e-5
+    )
+    # zeta cancels in the ratio
+    assert horizontal_vertical_ratio(
+        td.materials.get("li2013-generic", zeta=0.33)
+    ) == pytest.approx(0.3700, abs=5e-5)
+
+
+def test_ratio_of_the_demo_powder_is_larger():
+    # hand calculation from the preset: alpha_x(90, 0) = 0.25 (C11 (-1) + C01 + C-11 (-1) +
+    # C10 (-1)) = 0.25 (0.08 + 0.42 - 0.01 - 0.02) and alpha_z(0, 90) = 0.25 (0.30 + 0.10 +
+    # 0.18 + 0.38 + 0.04) -> 0.47 / 1.00
+    assert horizontal_vertical_ratio(td.materials.get("demo-powder")) == pytest.approx(0.47)
+
+
+def test_scaled_coefficients_divide_by_the_vertical_scale():
+    scaled = scaled_coefficients(td.materials.get("poppy-lp"))
+    # poppy seeds, loosely packed: alpha_z(0, 90) = 0.254 N/cm^3 (literature.md s. 2)
+    assert scaled["A[0,0]"] == pytest.approx(0.051 / 0.254)
+    assert scaled["C[0,1]"] == pytest.approx(0.057 / 0.254)
+    assert scaled["A[0,1]"] == 0.0  # a term the law does not hold
+    generic = scaled_coefficients(td.materials.get("li2013-generic", zeta=0.5))
+    assert generic["B[0,1]"] == pytest.approx(0.358)
+
+
+def test_law_maps_and_their_difference():
+    first, second = td.materials.get("demo-powder"), td.materials.get("li2013-generic")
+    difference = law_maps(first) - law_maps(second)
+    assert difference.alpha_z.shape == (91, 181)
+    j, i = 90, 90  # gamma = 90 deg, beta = 0
+    assert difference.alpha_z[j, i] == pytest.approx(0.25e6 - 1.0e6)
+
+
+def test_validation_of_an_exact_and_a_scaled_curve():
+    law = td.materials.get("demo-powder")
+    body = td.geometry.curved_plate(chord=0.06, sagitta=0.015, width=0.038)
+    depth = np.linspace(0.0, 0.05, 26)
+    exact = td.force_vs_depth(body, law, gamma=math.radians(45), depths=depth).force
+    same = validate_forces(body, law, depth=depth, force=exact, gamma=math.radians(45))
+    assert same.rmse == {"fx": 0.0, "fz": 0.0} and same.r_squared["fz"] == 1.0
+    scaled = validate_forces(body, law, depth=depth, force=1.1 * exact, gamma=math.radians(45))
+    # hand calculation: residual 0.1 F -> RMSE = 0.1 rms(F), normalised = 0.1 rms(F) / (1.1 max F)
+    fz = exact[:, 1]
+    assert scaled.rmse["fz"] == pytest.approx(0.1 * np.sqrt(np.mean(fz**2)))
+    assert scaled.normalised_error["fz"] == pytest.approx(
+        0.1 * np.sqrt(np.mean(fz**2)) / (1.1 * np.max(np.abs(fz)))
+    )
+    with pytest.raises(ValueError, match="force: expected shape"):
+        validate_forces(body, law, depth=depth, force=exact[:5], gamma=1.0)
+
+
+def test_figures_are_made_without_a_display(tmp_path):
+    from terradyn.plotting import fitting as figures
+    from terradyn.plotting._backend import save
+
+    law = td.materials.get("demo-powder")
+    data = td.experiments.simulate_experiment(
+        law, protocol=td.experiments.StudyProtocol(attack_angles=np.radians([-45, 0, 45]),
+        intrusion_angles=np.radians([0, 45, 90])), output_rate=25,
+    )  # fmt: skip
+    table = td.fitting.alpha_table(data)
+    fit = td.fitting.fit_law(table, "li2013", bootstrap=20)
+    made = [
+        figures.plot_trial_forces(data, "b0_g90_r1"),
+        figures.plot_stress_lines(data, table, attack_angle=0.0, intrusion_angle=math.pi / 2),
+        figures.plot_stress_lines(data, table, attack_angle=0.0, intrusion_angle=0.0),
+        figures.plot_alpha_maps(table, fit.material),
+        figures.plot_residuals(fit),
+        figures.plot_coefficients(fit),
+        figures.plot_law_comparison(law, fit.material),
+        figures.plot_scaled_coefficients([law, fit.material]),
+    ]
+    for index, figure in enumerate(made):
+        path = save(figure, tmp_path / f"f{index}.png")
+        assert path.stat().st_size > 1000
