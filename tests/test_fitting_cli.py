@@ -151,3 +151,20 @@ def test_subprocess_entry_point(tmp_path):
     )  # fmt: skip
     assert result.returncode == 2
     assert result.stderr.count("\n") == 1 and "does not exist" in result.stderr
+
+
+def test_fit_reports_dropped_rows_as_one_warning_line(dataset, tmp_path, capsys):
+    copy = tmp_path / "gappy"
+    copy.mkdir()
+    for item in dataset.iterdir():
+        (copy / item.name).write_bytes(item.read_bytes())
+    trial = copy / "b0_g90_r1.csv"
+    lines = trial.read_text().splitlines()
+    lines[5] = lines[5].split(",")[0] + ",,"
+    trial.write_text("\n".join(lines) + "\n")
+    capsys.readouterr()
+    assert main(["fit", str(copy), "-o", str(tmp_path / "law.json"), "--bootstrap", "0"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("terradyn: warning:") and "lines 6" in err[0]
+    assert main(["fit", str(copy), "-o", str(tmp_path / "l2.json"), "--nan", "refuse"]) == 2
+    assert "b0_g90_r1.csv:6: missing value" in one_error_line(capsys)

@@ -5,7 +5,9 @@ per trial (``time_s,fx_N,fz_N`` and optionally ``depth_cm``); see
 ``docs/experiments.md``.
 
 >>> import terradyn as td
->>> data = td.experiments.read(td.experiments.DEMO_PLATES)   # doctest: +SKIP
+>>> data = td.experiments.read(td.experiments.DEMO_PLATES)   # the SYNTHETIC demo
+>>> data.synthetic, len(data.plates()), len(data.rods())
+(True, 108, 36)
 """
 
 from pathlib import Path

@@ -1,9 +1,13 @@
 """Plate experiments to a fitted stress law, with uncertainty.
 
 >>> import terradyn as td
->>> data = td.experiments.read(td.experiments.DEMO_PLATES)          # doctest: +SKIP
->>> table = td.fitting.alpha_table(data)                            # doctest: +SKIP
->>> fit = td.fitting.fit_law(table, terms="full")                   # doctest: +SKIP
+>>> data = td.experiments.read(td.experiments.DEMO_PLATES)   # SYNTHETIC, from "demo-powder"
+>>> table = td.fitting.alpha_table(data)
+>>> fit = td.fitting.fit_law(table, terms="full", bootstrap=200)
+>>> len(table), len(fit.terms), fit.r_squared > 0.99
+(24, 18, True)
+>>> fit.material.provenance["synthetic_data"]
+True
 """
 
 from terradyn.fitting.fourier_fit import FitResult, fit_law, undetermined_terms

@@ -103,15 +103,15 @@ def plot_stress_lines(data, table, *, attack_angle, intrusion_angle, depth_windo
     return figure
 
 
-def _grid_image(axis, beta, gamma, values, title, *, limit=None, cmap="viridis"):
+def _grid_image(axis, beta, gamma, values, title, *, limit=None, cmap="viridis", span=None):
     image = axis.pcolormesh(
         np.degrees(beta),
         np.degrees(gamma),
         values / N_PER_CM3,
         shading="nearest",
         cmap=cmap,
-        vmin=None if limit is None else -limit,
-        vmax=None if limit is None else limit,
+        vmin=(None if span is None else span[0]) if limit is None else -limit,
+        vmax=(None if span is None else span[1]) if limit is None else limit,
     )
     axis.set_title(title, fontsize=9)
     axis.set_xlabel("beta [deg]")
@@ -138,13 +138,16 @@ def plot_alpha_maps(table, material):
     figure, axes = plt.subplots(2, 2, figsize=(10, 7))
     for row, name in enumerate(("alpha_x", "alpha_z")):
         betas, gammas, image = _cells_image(table, getattr(table, name))
-        _grid_image(axes[row, 0], betas, gammas, image, f"{name}: data (cell means)")
+        both = np.concatenate([image.ravel(), getattr(maps, name).ravel()]) / N_PER_CM3
+        span = (float(np.nanmin(both)), float(np.nanmax(both)))
+        _grid_image(axes[row, 0], betas, gammas, image, f"{name}: data (cell means)", span=span)
         _grid_image(
             axes[row, 1],
             maps.attack_angle,
             maps.intrusion_angle,
             getattr(maps, name),
             f"{name}: fit ({material.name})",
+            span=span,
         )
     figure.tight_layout()
     return figure

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -109,7 +111,11 @@ def run(args):
     output = Path(args.output)
     if output.is_dir():
         raise ValueError(f"-o/--output: {output} is a folder; expected a .json file path")
-    data = experiments.read(args.data, nan=args.nan)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", experiments.DroppedRowsWarning)
+        data = experiments.read(args.data, nan=args.nan)
+    for warning in caught:
+        print(f"terradyn: warning: {warning.message}", file=sys.stderr)
     table = fitting.alpha_table(
         data,
         depth_window=(args.depth_min_cm * CM, args.depth_max_cm * CM),
