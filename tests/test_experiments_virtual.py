@@ -79,6 +79,10 @@ def test_write_and_read_back_keep_the_data(tmp_path):
     folder = td.experiments.write(data, tmp_path / "plates")
     again = td.experiments.read(folder)
     assert again.synthetic and "not a measurement" in again.metadata["note"]
+    first_lines = {(folder / t.file).read_text().splitlines()[0] for t in data.trials}
+    assert first_lines == {
+        "# synthetic: true (virtual experiment made by terradyn; not a measurement)"
+    }
     assert [t.trial_id for t in again.trials] == [t.trial_id for t in data.trials]
     for before, after in zip(data.trials, again.trials, strict=True):
         np.testing.assert_allclose(after.time, before.time, rtol=1e-8)

@@ -57,7 +57,7 @@ def _manifest_text(dataset):
     return "\n".join(lines) + "\n"
 
 
-def _trial_text(trial):
+def _trial_text(trial, *, synthetic=False):
     columns = [trial.time, trial.force[:, 0], trial.force[:, 1]]
     header = "time_s,fx_N,fz_N"
     formats = ["%.9g", "%.6g", "%.6g"]
@@ -66,6 +66,8 @@ def _trial_text(trial):
         header += ",depth_cm"
         formats.append("%.7g")
     buffer = io.StringIO()
+    if synthetic:
+        buffer.write("# synthetic: true (virtual experiment made by terradyn; not a measurement)\n")
     np.savetxt(buffer, np.column_stack(columns), fmt=formats, delimiter=",", header=header,
                comments="")  # fmt: skip
     return buffer.getvalue()
@@ -107,7 +109,9 @@ def write(dataset, folder, *, overwrite=False, progress=None):
             if name in names or Path(name).name != name or name == MANIFEST_NAME:
                 raise ValueError(f"dataset: trial {trial.trial_id!r} has an unusable file {name!r}")
             names.add(name)
-            (temporary / name).write_text(_trial_text(trial), encoding="utf-8")
+            (temporary / name).write_text(
+                _trial_text(trial, synthetic=dataset.synthetic), encoding="utf-8"
+            )
         (temporary / MANIFEST_NAME).write_text(_manifest_text(dataset), encoding="utf-8")
         if folder.exists():
             old = Path(
