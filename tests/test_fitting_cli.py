@@ -168,3 +168,32 @@ def test_fit_reports_dropped_rows_as_one_warning_line(dataset, tmp_path, capsys)
     assert len(err) == 1 and err[0].startswith("terradyn: warning:") and "lines 6" in err[0]
     assert main(["fit", str(copy), "-o", str(tmp_path / "l2.json"), "--nan", "refuse"]) == 2
     assert "b0_g90_r1.csv:6: missing value" in one_error_line(capsys)
+
+
+def test_validate_a_closed_shape_from_csv(tmp_path, capsys):
+    law = td.materials.get("poppy-cp")
+    points = np.array([[-3.0, 0.0], [0.0, -3.0], [3.0, 0.0]])
+    (tmp_path / "wedge.csv").write_text(
+        "x_cm,z_cm\n" + "\n".join(f"{x},{z}" for x, z in points) + "\n"
+    )
+    body = td.geometry.outline(points * 0.01, width=0.02, n_elements=60)
+    depth = np.linspace(0.0, 0.05, 11)
+    force = td.force_vs_depth(body, law, gamma=np.radians(45), depths=depth).force
+    rows = [f"{d * 100:.12g},{fx:.12g},{fz:.12g}" for d, (fx, fz) in zip(depth, force, strict=True)]
+    (tmp_path / "curve.csv").write_text("depth_cm,fx_N,fz_N\n" + "\n".join(rows) + "\n")
+    args = [
+        "validate",
+        str(tmp_path / "curve.csv"),
+        "--law",
+        "poppy-cp",
+        "--gamma-deg",
+        "45",
+        "--shape-csv",
+        str(tmp_path / "wedge.csv"),
+        "--closed",
+        "--width-cm",
+        "2",
+    ]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert out.count("R^2 = 1.0000") == 2

@@ -33,6 +33,9 @@ def register(subparsers):
     shape.add_argument("--shape-csv", help="body points, header x_cm,z_cm (or x_m,z_m)")
     shape.add_argument("--plate-length-cm", type=float, help="a flat plate of this length")
     parser.add_argument("--closed", action="store_true", help="--shape-csv is a closed outline")
+    parser.add_argument(
+        "--n-elements", type=int, default=60, help="elements the --shape-csv body is cut into"
+    )
     parser.add_argument("--attack-deg", type=float, default=0.0, help="attack angle of the plate")
     parser.add_argument("--width-cm", type=float, default=3.8, help="out-of-plane width")
     parser.add_argument("--no-shadowing", action="store_true", help="turn shadowing off")
@@ -49,8 +52,10 @@ def _body(args):
             attack_angle=math.radians(args.attack_deg),
         )
     points = read_points(args.shape_csv)
+    if args.n_elements < 1:
+        raise ValueError(f"--n-elements: expected a positive count, got {args.n_elements}")
     builder = geometry.outline if args.closed else geometry.polyline
-    return builder(points, width=width)
+    return builder(points, width=width, n_elements=args.n_elements)
 
 
 def _prediction_csv(result):
