@@ -1,0 +1,38 @@
+"""Plate experiments to a fitted stress law, with uncertainty.
+
+>>> import terradyn as td
+>>> data = td.experiments.read(td.experiments.DEMO_PLATES)   # SYNTHETIC, from "demo-powder"
+>>> table = td.fitting.alpha_table(data)
+>>> fit = td.fitting.fit_law(table, terms="full", bootstrap=200)
+>>> len(table), len(fit.terms), fit.r_squared > 0.99
+(24, 18, True)
+>>> fit.material.provenance["synthetic_data"]
+True
+"""
+
+from terradyn.fitting.fourier_fit import FitResult, fit_law, undetermined_terms
+from terradyn.fitting.lines import LineFit, fit_line
+from terradyn.fitting.processing import (
+    DEFAULT_DEPTH_WINDOW,
+    DEFAULT_STEADY_FRACTION,
+    MIN_SAMPLES,
+    alpha_table,
+    plate_stress,
+)
+from terradyn.fitting.table import AlphaTable, read_alpha_table, write_alpha_table
+
+__all__ = [
+    "DEFAULT_DEPTH_WINDOW",
+    "DEFAULT_STEADY_FRACTION",
+    "MIN_SAMPLES",
+    "AlphaTable",
+    "FitResult",
+    "LineFit",
+    "alpha_table",
+    "fit_law",
+    "fit_line",
+    "plate_stress",
+    "read_alpha_table",
+    "undetermined_terms",
+    "write_alpha_table",
+]
