@@ -74,8 +74,10 @@ def element_stresses(normals, velocities, depths, law, *, two_sided=False, activ
     >>> import terradyn as td
     >>> law = td.materials.get("li2013-generic")
     >>> s, lead = element_stresses([[0.0, -1.0]], [[0.0, -1.0]], [0.1], law)
-    >>> s.round(6).tolist()                     # 1 N/cm^3 * 10 cm = 1e5 Pa, upward
-    [[0.0, 100000.0]]
+    >>> float(s[0, 1])                          # 1 N/cm^3 * 10 cm = 1e5 Pa, upward
+    100000.0
+    >>> abs(float(s[0, 0])) < 1e-9              # cos(90 deg) is 6e-17: rounding only
+    True
     """
     per_depth, leading = stress_per_depth(normals, velocities, law, two_sided=two_sided)
     depths = np.asarray(depths, dtype=float)

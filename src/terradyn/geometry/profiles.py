@@ -229,7 +229,8 @@ def outline(points, *, width, n_elements=None):
     if area == 0:
         raise ValueError("points: the outline encloses no area")
     if area < 0:
-        vertices = vertices[::-1]
+        # reversed, keeping the caller's first point first
+        vertices = np.roll(vertices[::-1], 1, axis=0)
     crossings = _crossing_pairs(vertices, closed=True)
     if crossings:
         raise ValueError(
