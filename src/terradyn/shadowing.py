@@ -6,13 +6,17 @@ the element is screened when the ray meets any other element of the same body
 (padding, of zero length, never screens).  The screening part may be above or
 below the free surface.  Rays that pass exactly through a vertex count as
 hits; the ray starts a relative ``1e-9`` of the body's size beyond the centre
-so that an element never screens itself.
+so that an element never screens itself.  A ray parallel to an element (their
+cross product within ``PARALLEL_TOLERANCE`` of the element's length) never
+meets it, so the collinear elements of a straight plate moving along its own
+line do not screen one another, whatever rounding makes of their directions.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.geometry.elements import tangents_of
 
 __all__ = ["screened"]
@@ -68,7 +72,8 @@ def screened(centres, normals, lengths, directions):
         with np.errstate(divide="ignore", invalid="ignore"):
             t = _cross(gap, e) / denom
             s = _cross(gap, ray) / denom
-        hit = (denom != 0) & (t > eps_t[..., None]) & (s >= -eps_s) & (s <= 1 + eps_s)
+        crossing = np.abs(denom) > PARALLEL_TOLERANCE * lengths[..., None, :]
+        hit = crossing & (t > eps_t[..., None]) & (s >= -eps_s) & (s <= 1 + eps_s)
         hit &= valid[..., None, :]
         hit &= j_index[None, :] != np.arange(i.start, i.stop)[:, None]
         out[..., i] = hit.any(axis=-1)
