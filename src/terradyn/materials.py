@@ -79,11 +79,14 @@ def _glass_beads(zeta=0.33):
 #: the synthetic "demo powder" law, dimensionless (times 0.25 N/cm^3).  INVENTED
 #: for demonstrations and tests: it mimics the qualitative findings of the
 #: powder study (relatively more horizontal resistance, flatter in beta than
-#: granular laws) and is NOT cornstarch or any measured medium.
+#: granular laws) and is NOT cornstarch or any measured medium.  It keeps the
+#: mirror symmetry alpha_x(b, 90 deg) = -alpha_x(-b, 90 deg) of literature.md
+#: section 2 (no C[1,0] term), so a symmetric body pushed straight down feels no
+#: sideways force.
 DEMO_POWDER = {
     "A[0,0]": 0.30, "A[1,0]": 0.10, "B[1,1]": 0.18, "B[0,1]": 0.38, "B[-1,1]": 0.04,
     "A[0,1]": 0.03,
-    "C[1,1]": -0.08, "C[0,1]": 0.42, "C[-1,1]": 0.01, "D[1,0]": 0.12, "C[1,0]": 0.02,
+    "C[1,1]": -0.08, "C[0,1]": 0.42, "C[-1,1]": 0.01, "D[1,0]": 0.12,
 }  # fmt: skip
 DEMO_POWDER_ZETA = 0.25  # N/cm^3
 
