@@ -1,0 +1,143 @@
+"""Plain per-element Python reference of 2D RFT, written from the formulas of
+``/work/shared/reference/literature.md`` section 2 (Li, Zhang and Goldman 2013)
+and the rules stated in ``terradyn.conventions`` / ``terradyn.shadowing``.
+
+Nothing here calls terradyn: scalar ``math`` only, one element at a time, so
+that the vectorised core can be checked against an independent reading of
+the same formulas.
+
+Formulas used (per element, literature.md section 2):
+
+* ``e`` = unit horizontal vector along the horizontal part of the velocity;
+  for a vertical velocity ``e`` follows the horizontal part of the normal
+  (``+x`` for a horizontal face) -- the tie rule of terradyn.conventions.
+* velocity direction = ``cos(gamma) e - sin(gamma) z``;
+  plate tangent = ``cos(beta) e + sin(beta) z``, beta folded into (-90, 90] deg.
+* ``alpha_z = sum A_mn cos(phi) + B_mn sin(phi)``,
+  ``alpha_x = sum C_mn cos(phi) + D_mn sin(phi)``, ``phi = 2 m beta + n gamma``.
+* stress on a leading, submerged element = ``depth (alpha_z z - alpha_x e)``,
+  force = stress x area, moment = ``r_x F_z - r_z F_x``.
+* leading: ``n . v > 1e-9 |v|`` for closed bodies, any moving element for
+  two-sided (thin, open) profiles.
+"""
+
+from __future__ import annotations
+
+import math
+
+TOLERANCE = 1e-9  # the documented parallel / vertical tolerance of terradyn.conventions
+
+
+def alpha_reference(coefficients, beta, gamma):
+    """``(alpha_x, alpha_z)`` from ``{"A[m,n]": value}`` at scalar beta, gamma [rad]."""
+    alpha_x = alpha_z = 0.0
+    for name, value in coefficients.items():
+        component = name[0]
+        m_text, n_text = name[2:-1].split(",")
+        phi = 2 * int(m_text) * beta + int(n_text) * gamma
+        if component == "A":
+            alpha_z += value * math.cos(phi)
+        elif component == "B":
+            alpha_z += value * math.sin(phi)
+        elif component == "C":
+            alpha_x += value * math.cos(phi)
+        elif component == "D":
+            alpha_x += value * math.sin(phi)
+        else:  # pragma: no cover - a typo in a test table
+            raise AssertionError(name)
+    return alpha_x, alpha_z
+
+
+def angles_reference(normal, velocity):
+    """``(beta, gamma, e_sign)`` of one element, scalar arithmetic."""
+    nx, nz = normal
+    vx, vz = velocity
+    speed = math.hypot(vx, vz)
+    if abs(vx) <= TOLERANCE * speed:  # vertical motion: e from the normal
+        e_sign = (1.0 if nx > 0 else -1.0) if abs(nx) > TOLERANCE else 1.0
+        v_e = 0.0
+    else:
+        e_sign = 1.0 if vx > 0 else -1.0
+        v_e = abs(vx)
+    gamma = math.atan2(-vz, v_e)
+    # travel tangent (-nz, nx) in (x, z), expressed in (e, z)
+    t_e, t_z = -nz * e_sign, nx
+    beta = math.pi / 2 if t_e == 0 else math.atan(t_z / t_e)
+    return beta, gamma, e_sign
+
+
+def elements_from_vertices(vertices, *, closed):
+    """``[(centre, normal, length), ...]`` with the normal right of travel."""
+    count = len(vertices) if closed else len(vertices) - 1
+    out = []
+    for i in range(count):
+        p = vertices[i]
+        q = vertices[(i + 1) % len(vertices)]
+        dx, dz = q[0] - p[0], q[1] - p[1]
+        length = math.hypot(dx, dz)
+        out.append((((p[0] + q[0]) / 2, (p[1] + q[1]) / 2), (dz / length, -dx / length), length))
+    return out
+
+
+def _cross(ax, az, bx, bz):
+    return ax * bz - az * bx
+
+
+def ray_hits(origin, direction, start, end, *, size):
+    """Does the ray ``origin + t direction`` (t > 1e-9 size) meet segment start-end?"""
+    dx, dz = direction
+    norm = math.hypot(dx, dz)
+    dx, dz = dx / norm, dz / norm
+    ex, ez = end[0] - start[0], end[1] - start[1]
+    denom = _cross(dx, dz, ex, ez)
+    if abs(denom) <= TOLERANCE * math.hypot(ex, ez):
+        return False  # parallel (collinear) segments never screen
+    gx, gz = start[0] - origin[0], start[1] - origin[1]
+    t = _cross(gx, gz, ex, ez) / denom
+    s = _cross(gx, gz, dx, dz) / denom
+    return t > 1e-9 * size and -1e-9 <= s <= 1 + 1e-9
+
+
+def loop_forces(segments, velocities, depths, width, coefficients, *, two_sided,
+                shadowing, moment_origin=(0.0, 0.0)):
+    """Force (Fx, Fz) [N] and moment [N m] by a loop over elements.
+
+    Parameters
+    ----------
+    segments : list of (start, end) points in the fixed frame [m]
+    velocities : list of (vx, vz) per element [m/s]
+    depths : list of element-centre depths [m] (negative above the surface)
+    width : out-of-plane width [m]
+    coefficients : {"A[m,n]": N/m^3}
+    moment_origin : point the moment is taken about [m]
+    """
+    size = max(math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in segments) * len(segments)
+    fx = fz = moment = 0.0
+    for i, ((p, q), velocity, depth) in enumerate(zip(segments, velocities, depths, strict=True)):
+        dx, dz = q[0] - p[0], q[1] - p[1]
+        length = math.hypot(dx, dz)
+        if length == 0 or depth <= 0:
+            continue
+        normal = (dz / length, -dx / length)
+        speed = math.hypot(*velocity)
+        dot = normal[0] * velocity[0] + normal[1] * velocity[1]
+        leading = speed > 0 if two_sided else dot > TOLERANCE * speed
+        if not leading:
+            continue
+        centre = ((p[0] + q[0]) / 2, (p[1] + q[1]) / 2)
+        if shadowing and any(
+            ray_hits(centre, velocity, a, b, size=size)
+            for j, (a, b) in enumerate(segments)
+            if j != i and (a[0] != b[0] or a[1] != b[1])
+        ):
+            continue
+        beta, gamma, e_sign = angles_reference(normal, velocity)
+        alpha_x, alpha_z = alpha_reference(coefficients, beta, gamma)
+        area = length * width
+        force_x = -alpha_x * e_sign * depth * area
+        force_z = alpha_z * depth * area
+        fx += force_x
+        fz += force_z
+        rx, rz = centre[0] - moment_origin[0], centre[1] - moment_origin[1]
+        moment += rx * force_z - rz * force_x
+    return (fx, fz), moment
