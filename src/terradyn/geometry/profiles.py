@@ -226,8 +226,6 @@ def outline(points, *, width, n_elements=None):
     width = _check_width(width)
     vertices = validate_points(points, closed=True)
     area = signed_area(vertices)
-    if area == 0:
-        raise ValueError("points: the outline encloses no area")
     if area < 0:
         # reversed, keeping the caller's first point first
         vertices = np.roll(vertices[::-1], 1, axis=0)
@@ -237,6 +235,8 @@ def outline(points, *, width, n_elements=None):
             f"points: the outline intersects itself; crossing segments (index pairs, "
             f"counter-clockwise order) {crossings[:10]}"
         )
+    if area == 0:  # after the crossing test: a symmetric figure-eight also has zero area
+        raise ValueError("points: the outline encloses no area")
     if n_elements is not None:
         vertices = resample_points(vertices, n_elements, closed=True)
     return _elements_from_vertices(vertices, closed=True, width=width, two_sided=False)
