@@ -281,6 +281,8 @@ def spline(control_points, *, width, closed=False, n_elements=64, method="cubic"
         curve = CubicSpline(chord, points, bc_type="natural")
     dense = curve(np.linspace(0.0, chord[-1], 64 * int(n_elements) + 1))
     if closed:
-        dense = dense[:-1]
-        return outline(dense, width=width, n_elements=n_elements)
+        # resample first: the all-pairs crossing test of outline() then sees n_elements
+        # segments, not the 64 x n_elements of the dense curve (O(n^2) time and memory)
+        vertices = resample_points(dense[:-1], n_elements, closed=True)
+        return outline(vertices, width=width)
     return polyline(dense, width=width, n_elements=n_elements)
