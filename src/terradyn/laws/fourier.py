@@ -164,6 +164,30 @@ def design_matrix(terms, attack_angle, intrusion_angle):
     return np.stack(columns, axis=-1)
 
 
+def _phase_functions(pairs, beta, gamma):
+    """``{(m, n): (cos(phi), sin(phi))}``, ``phi = 2 m beta + n gamma``.
+
+    For the terms of the Li form (``|m| <= 1``, ``n`` in 0, 1) the values come
+    from cos/sin of ``2 beta`` and ``gamma`` by the angle-addition formulas: four
+    trigonometric evaluations per element for any number of terms (equal to the
+    direct evaluation to rounding).  Other phases are evaluated directly.
+    """
+    small = {(m, n) for m, n in pairs if abs(m) <= 1 and n in (0, 1)}
+    if any(m != 0 for m, _ in small):
+        cos_2b, sin_2b = np.cos(2.0 * beta), np.sin(2.0 * beta)
+    if any(n == 1 for _, n in small):
+        cos_g, sin_g = np.cos(gamma), np.sin(gamma)
+    out = {}
+    for m, n in pairs:
+        if (m, n) not in small:
+            phase = 2.0 * m * beta + n * gamma
+            out[(m, n)] = (np.cos(phase), np.sin(phase))
+            continue
+        c, s = (1.0, 0.0) if m == 0 else (cos_2b, m * sin_2b)  # of 2 m beta
+        out[(m, n)] = (c, s) if n == 0 else (c * cos_g - s * sin_g, s * cos_g + c * sin_g)
+    return out
+
+
 def _readonly(values):
     array = np.array(values, dtype=float)
     array.setflags(write=False)
@@ -237,10 +261,17 @@ class FourierLaw:
         alpha_x, alpha_z : numpy.ndarray
             [N/m^3]; ``alpha_x > 0`` is drag, ``alpha_z > 0`` supports.
         """
-        basis = design_matrix(self.terms, attack_angle, intrusion_angle)
-        vertical = np.array([_VERTICAL[name[0]] for name in self.terms])
-        alpha_z = basis @ np.where(vertical, self.values, 0.0)
-        alpha_x = basis @ np.where(vertical, 0.0, self.values)
+        # summed term by term (a loop over the few terms, not over elements), without the
+        # (..., k) design matrix; see _phase_functions for the trigonometry
+        beta, gamma = np.broadcast_arrays(
+            np.asarray(attack_angle, dtype=float), np.asarray(intrusion_angle, dtype=float)
+        )
+        parsed = [parse_term(name) for name in self.terms]
+        functions = _phase_functions({(m, n) for _, m, n in parsed}, beta, gamma)
+        alpha_x, alpha_z = np.zeros(beta.shape), np.zeros(beta.shape)
+        for (component, m, n), value in zip(parsed, self.values, strict=True):
+            target = alpha_z if _VERTICAL[component] else alpha_x
+            target += value * functions[(m, n)][0 if _COSINE[component] else 1]
         return alpha_x, alpha_z
 
     def to_dict(self, *, unit_scale=1.0):
