@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import terradyn as td
+from _core_reference import alpha_reference
 from terradyn.laws import FULL_TERMS, LI2013_TERMS, FourierLaw, parse_term, term_set
 
 N_PER_CM3 = 1.0e6  # 1 N/cm^3 in N/m^3
@@ -204,3 +205,27 @@ def test_presets_have_citations_and_listing():
     assert [row[0] for row in listing] == list(td.materials.names())
     assert {"li2013-generic", "poppy-lp", "poppy-cp", "glass-beads"} <= set(td.materials.names())
     assert all(row[2] for row in listing)
+
+
+def test_alpha_equals_the_plain_formula_for_any_term_set():
+    # FourierLaw.alpha takes the Li phases (|m| <= 1, n in 0, 1) by angle addition and any
+    # other phase directly; both must equal sum A cos(phi) + B sin(phi) ... (LIT2) written
+    # out with math.cos / math.sin, to 1e-12 relative to the sum of |coefficients|
+    coefficients = {"A[0,0]": 0.3, "A[1,0]": -0.2, "B[1,1]": 0.5, "B[-1,1]": 0.1, "A[0,1]": 0.07,
+                    "B[1,0]": 0.04, "C[-1,0]": 0.2, "D[0,1]": -0.3, "C[2,1]": 0.05,
+                    "D[-2,3]": 0.06, "A[1,2]": -0.08, "B[0,0]": 9.0}  # fmt: skip
+    law = FourierLaw.from_mapping(coefficients)
+    rng = np.random.default_rng(11)
+    beta = rng.uniform(-np.pi / 2, np.pi / 2, 50)
+    gamma = rng.uniform(-np.pi / 2, np.pi / 2, 50)
+    ax, az = law.alpha(beta, gamma)
+    pairs = zip(beta.tolist(), gamma.tolist(), strict=True)
+    expected = np.array([alpha_reference(coefficients, b, g) for b, g in pairs])
+    scale = sum(abs(v) for v in coefficients.values())
+    np.testing.assert_allclose(ax, expected[:, 0], rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(az, expected[:, 1], rtol=0, atol=1e-12 * scale)
+    # scalars in, 0-d out; NaN in, NaN out
+    ax0, az0 = law.alpha(0.1, 0.2)
+    assert np.shape(ax0) == np.shape(az0) == ()
+    assert float(az0) == pytest.approx(alpha_reference(coefficients, 0.1, 0.2)[1], rel=1e-12)
+    assert np.isnan(law.alpha(np.nan, 0.2)[1]) and np.isnan(law.alpha(0.1, np.nan)[0])
