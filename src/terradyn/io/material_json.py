@@ -47,10 +47,29 @@ def _fail(source, message):
     raise MaterialFileError(f"{source}: {message}")
 
 
+#: the top-level fields of a material file (``format`` and ``version`` optional)
+FIELDS = (
+    "format", "version", "name", "law", "units", "coefficients",
+    "citation", "notes", "gravity_m_s2", "provenance",
+)  # fmt: skip
+
+
 def material_from_dict(data, *, source="material"):
-    """Build a :class:`Material` from the JSON structure, checking every field."""
+    """Build a :class:`Material` from the JSON structure, checking every field.
+
+    Unknown top-level fields are refused (a misspelt ``gravity_m_s2`` must not
+    fall back to the default silently); free-form data belongs in ``provenance``.
+    """
     if not isinstance(data, dict):
         _fail(source, "expected a JSON object at the top level")
+    unknown = [key for key in data if key not in FIELDS]
+    if unknown:
+        _fail(source, f"unknown field(s) {unknown}; expected only {list(FIELDS)} "
+                      "(put free-form data under 'provenance')")
+    if data.get("format", "terradyn-material") != "terradyn-material":
+        _fail(source, f"field 'format': expected 'terradyn-material', got {data['format']!r}")
+    if data.get("version", 1) != 1:
+        _fail(source, f"field 'version': this terradyn reads version 1, got {data['version']!r}")
     law_kind = data.get("law")
     if law_kind not in LAW_KINDS:
         _fail(source, f"field 'law': unknown law {law_kind!r}; expected one of {sorted(LAW_KINDS)}")
