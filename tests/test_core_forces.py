@@ -318,3 +318,43 @@ def test_every_preset_symmetric_bodies_pushed_down_no_sideways_force(name):
         f1 = td.force_vs_depth(forward, law, gamma=gamma, depths=[0.05]).force
         f2 = td.force_vs_depth(backward, law, gamma=gamma, depths=[0.05]).force
         np.testing.assert_allclose(f2, f1, rtol=1e-12, atol=1e-12 * np.abs(f1).max())
+
+
+def test_slope_half_faces_parallel_to_the_motion_tie(generic):
+    # LIT6: on the study's grid (1 cm by 0.5 cm steps) segments of slope 0.5 are parallel to
+    # some motions. A diamond with faces of slope +-0.5 (cm coordinates, so normals carry
+    # rounding) moving along (2, -1) (gamma = atan 0.5 = 26.57 deg): the two faces of slope -0.5
+    # are parallel to the motion, n . v is rounding only, and neither counts; the mirror image
+    # moving along (-2, -1) treats its two parallel faces alike and feels the mirrored force.
+    diamond = np.array([[0.0, 0.0], [2.0, 1.0], [0.0, 2.0], [-2.0, 1.0]]) * 0.01
+    body = td.geometry.outline(diamond, width=0.01, n_elements=40)
+    gamma = math.atan(0.5)
+    hist = td.force_vs_depth(body, generic, gamma=gamma, depths=[0.05])
+    tangents = np.stack([-body.normals[:, 1], body.normals[:, 0]], -1)
+    parallel = np.abs(tangents @ np.array([2.0, -1.0]) / math.sqrt(5)) > 1 - 1e-12
+    assert parallel.sum() == 20
+    dots = body.normals @ td.kinematics.direction_from_intrusion_angle(gamma)
+    assert np.all(np.abs(dots[parallel]) < 1e-15)  # a rounding tie, not a tilt
+    assert not hist.leading[parallel].any()
+    # the leading set is exactly the face of slope +0.5 between (0,0) and (2,1) cm
+    np.testing.assert_array_equal(hist.leading, dots > 0.5)
+    mirror = td.geometry.outline(diamond * [-1.0, 1.0], width=0.01, n_elements=40)
+    back = td.force_vs_depth(mirror, generic, direction=(-2.0, -1.0), depths=[0.05])
+    assert back.leading.sum() == hist.leading.sum() == 10
+    np.testing.assert_allclose(back.force[0] * [-1.0, 1.0], hist.force[0], rtol=1e-12)
+
+
+def test_force_history_records(generic):
+    body = td.geometry.wedge(length=0.04, height=0.03, width=0.01)
+    hist = td.force_vs_depth(body, generic, gamma=0.7, depths=np.linspace(0, 0.05, 6),
+                             return_stresses=True)
+    assert hist.depth.shape == (6,) and hist.force.shape == (6, 2)
+    assert hist.moment.shape == (6,) and hist.area.shape == (6,)
+    assert hist.leading.shape == hist.screened.shape == (body.count,)
+    assert hist.stresses.shape == (6, body.count, 2)
+    # per-element stresses integrate to the resultant
+    np.testing.assert_allclose(np.sum(hist.stresses * body.areas[:, None], axis=1), hist.force,
+                               rtol=1e-12, atol=1e-12 * np.abs(hist.force).max())
+    for name in ("depth", "force", "moment", "area", "leading", "screened", "stresses"):
+        with pytest.raises(ValueError, match="read-only"):
+            getattr(hist, name).flat[0] = 1

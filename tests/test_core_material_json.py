@@ -143,3 +143,23 @@ def test_failed_write_leaves_the_old_file(tmp_path):
         write_material(td.Material(name="nan", law=law), path)
     assert path.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["keep.json"]
+
+
+@pytest.mark.parametrize(
+    ("data", "match"),
+    [
+        (_document(gravity_ms2=3.71), r"unknown field\(s\) \['gravity_ms2'\]; expected only"),
+        (_document(format="other-tool"),
+         r"field 'format': expected 'terradyn-material', got 'other-tool'"),
+        (_document(version=2), r"field 'version': this terradyn reads version 1, got 2"),
+    ],
+)
+def test_unknown_fields_and_versions_are_refused(tmp_path, data, match):
+    # nothing silently dropped: a misspelt gravity key must not fall back to 9.81 m/s^2
+    with pytest.raises(MaterialFileError, match=match):
+        td.materials.load(_write(tmp_path, data))
+
+
+def test_format_and_version_are_optional():
+    data = {k: v for k, v in _document().items() if k not in ("format", "version")}
+    assert material_from_dict(data).name == "test-medium"
