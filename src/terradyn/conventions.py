@@ -42,7 +42,10 @@ Ties, decided once
 * Two-sided (open, thin) profiles: every element is a thin plate whose leading
   side is the one facing its motion; such an element always carries stress,
   also when it is edge-on (Li's ``beta = gamma`` plates were measured, and
-  give non-zero stresses).
+  give non-zero stresses).  Its angles are those of the leading side: the
+  normal is flipped to ``n . v >= 0`` before this map (in
+  :func:`terradyn.forces.stress_per_depth`), so the order of a profile's points
+  never changes a force.
 * Faces that lead while pointing upward (for example the top of a body moving
   up, or a face under an overhang moving sideways) use the same law with the
   same angle map; no special case.

@@ -36,6 +36,12 @@ def stress_per_depth(normals, velocities, law, *, two_sided=False):
     normals, velocities = np.broadcast_arrays(
         np.asarray(normals, dtype=float), np.asarray(velocities, dtype=float)
     )
+    if two_sided:
+        # a thin element leads on the side facing its motion: take that side's normal, so
+        # that the order of a profile's points never matters (under vertical motion ``e``
+        # follows the normal)
+        behind = np.sum(normals * velocities, axis=-1) < 0
+        normals = np.where(behind[..., None], -normals, normals)
     beta, gamma, sign = intrusion_angles(normals, velocities)
     leading = is_leading(normals, velocities, two_sided=two_sided)
     alpha_x, alpha_z = law.alpha(beta, gamma)
