@@ -18,7 +18,8 @@ Formulas used (per element, literature.md section 2):
 * stress on a leading, submerged element = ``depth (alpha_z z - alpha_x e)``,
   force = stress x area, moment = ``r_x F_z - r_z F_x``.
 * leading: ``n . v > 1e-9 |v|`` for closed bodies, any moving element for
-  two-sided (thin, open) profiles.
+  two-sided (thin, open) profiles, whose angles are those of the side facing
+  the motion (normal flipped to ``n . v >= 0``).
 """
 
 from __future__ import annotations
@@ -124,6 +125,8 @@ def loop_forces(segments, velocities, depths, width, coefficients, *, two_sided,
         leading = speed > 0 if two_sided else dot > TOLERANCE * speed
         if not leading:
             continue
+        if two_sided and dot < 0:  # a thin plate's leading side is the one facing the motion
+            normal = (-normal[0], -normal[1])
         centre = ((p[0] + q[0]) / 2, (p[1] + q[1]) / 2)
         if shadowing and any(
             ray_hits(centre, velocity, a, b, size=size)

@@ -358,3 +358,19 @@ def test_force_history_records(generic):
     for name in ("depth", "force", "moment", "area", "leading", "screened", "stresses"):
         with pytest.raises(ValueError, match="read-only"):
             getattr(hist, name).flat[0] = 1
+
+
+def test_thin_plate_point_order_never_matters_even_for_an_asymmetric_law():
+    # a thin plate leads on the side facing its motion, so the order of its points (which only
+    # flips the stored normal) must not change its force -- also under vertical motion, where
+    # e follows the normal, and for a law without the mirror symmetry (a fitted full-series
+    # law can have C[1,0], D[0,1], ... terms that break it at gamma = 90 deg)
+    law = td.laws.FourierLaw.from_mapping({"A[0,0]": 1.0e6, "C[1,0]": 2.0e5, "D[0,1]": 1.0e5,
+                                           "B[1,0]": 3.0e5})
+    ends = np.array([[-0.01, -0.006], [0.01, 0.006]])
+    forward = td.geometry.polyline(ends, width=0.01, n_elements=5)
+    backward = td.geometry.polyline(ends[::-1], width=0.01, n_elements=5)
+    for direction in [(0.0, -1.0), (0.0, 1.0), (1.0, -1.0), (-1.0, 0.0)]:
+        f1 = td.force_vs_depth(forward, law, direction=direction, depths=[0.05]).force
+        f2 = td.force_vs_depth(backward, law, direction=direction, depths=[0.05]).force
+        np.testing.assert_allclose(f2, f1, rtol=1e-12, atol=1e-12 * np.abs(f1).max())

@@ -36,6 +36,8 @@ SHAPES = {
     "w-polyline": (np.array([[0, 3], [1, 0], [2, 2], [3, 0], [4, 3]]) * CM, False),
     "wavy-polyline": (np.stack([np.linspace(0, 0.06, 13),
                                 0.01 * np.sin(np.linspace(0, 7, 13))], -1), False),
+    # right to left: stored normals point up, away from a downward motion
+    "w-polyline-reversed": (np.array([[4, 3], [3, 0], [2, 2], [1, 0], [0, 3]]) * CM, False),
 }
 LAWS = {
     "generic": (lambda: td.materials.get("li2013-generic"),
