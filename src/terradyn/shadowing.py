@@ -69,7 +69,7 @@ def screened(centres, normals, lengths, directions):
         gap = start[..., None, :, :] - origin  # (..., r, n, 2)
         e = edge[..., None, :, :]
         denom = _cross(ray, e)  # (..., r, n)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             t = _cross(gap, e) / denom
             s = _cross(gap, ray) / denom
         crossing = np.abs(denom) > PARALLEL_TOLERANCE * lengths[..., None, :]
