@@ -162,3 +162,14 @@ def test_shadowing_is_on_by_default_and_screened_elements_lead(generic):
     sim = td.simulate(body, generic, motion)
     np.testing.assert_array_equal(sim.screened[0], on.screened)
     np.testing.assert_allclose(sim.force[0], on.force[0], rtol=1e-12)
+
+
+def test_tiny_direction_components_raise_no_overflow(generic):
+    # found by hypothesis: a subnormal z part of the direction made the ray/segment division
+    # overflow (a RuntimeWarning, an error under this suite's filterwarnings); the result must
+    # equal the horizontal drag
+    body = td.geometry.polyline(np.array([[0, 0], [1, 0], [2, 1]]) * CM, width=0.01)
+    tiny = td.force_vs_depth(body, generic, direction=(1.0, -2.2250738585e-313), depths=[0.02])
+    plain = td.force_vs_depth(body, generic, direction=(1.0, 0.0), depths=[0.02])
+    np.testing.assert_allclose(tiny.force, plain.force, rtol=1e-12)
+    np.testing.assert_array_equal(tiny.screened, plain.screened)
