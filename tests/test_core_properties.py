@@ -16,7 +16,7 @@ from terradyn.simulate import translation_forces
 CM = 0.01
 WIDTH = 0.01
 LAW = td.materials.get("li2013-generic")
-PROPERTY = settings(max_examples=80, deadline=None, derandomize=True)
+PROPERTY = settings(max_examples=100, deadline=None, derandomize=True)
 
 
 @st.composite
