@@ -24,10 +24,10 @@ def test_ratio_of_the_li_generic_law():
 
 
 def test_ratio_of_the_demo_powder_is_larger():
-    # hand calculation from the preset: alpha_x(90, 0) = 0.25 (C11 (-1) + C01 + C-11 (-1) +
-    # C10 (-1)) = 0.25 (0.08 + 0.42 - 0.01 - 0.02) and alpha_z(0, 90) = 0.25 (0.30 + 0.10 +
-    # 0.18 + 0.38 + 0.04) -> 0.47 / 1.00
-    assert horizontal_vertical_ratio(td.materials.get("demo-powder")) == pytest.approx(0.47)
+    # hand calculation from the preset: alpha_x(90, 0) = 0.25 (C11 (-1) + C01 + C-11 (-1))
+    # = 0.25 (0.08 + 0.42 - 0.01) and alpha_z(0, 90) = 0.25 (0.30 + 0.10 + 0.18 + 0.38 + 0.04)
+    # -> 0.49 / 1.00
+    assert horizontal_vertical_ratio(td.materials.get("demo-powder")) == pytest.approx(0.49)
 
 
 def test_scaled_coefficients_divide_by_the_vertical_scale():

@@ -36,6 +36,12 @@ def stress_per_depth(normals, velocities, law, *, two_sided=False):
     normals, velocities = np.broadcast_arrays(
         np.asarray(normals, dtype=float), np.asarray(velocities, dtype=float)
     )
+    if two_sided:
+        # a thin element leads on the side facing its motion: take that side's normal, so
+        # that the order of a profile's points never matters (under vertical motion ``e``
+        # follows the normal)
+        behind = np.sum(normals * velocities, axis=-1) < 0
+        normals = np.where(behind[..., None], -normals, normals)
     beta, gamma, sign = intrusion_angles(normals, velocities)
     leading = is_leading(normals, velocities, two_sided=two_sided)
     alpha_x, alpha_z = law.alpha(beta, gamma)
@@ -74,8 +80,10 @@ def element_stresses(normals, velocities, depths, law, *, two_sided=False, activ
     >>> import terradyn as td
     >>> law = td.materials.get("li2013-generic")
     >>> s, lead = element_stresses([[0.0, -1.0]], [[0.0, -1.0]], [0.1], law)
-    >>> (s.round(6) + 0.0).tolist()                     # 1 N/cm^3 * 10 cm = 1e5 Pa, upward
-    [[0.0, 100000.0]]
+    >>> float(s[0, 1])                          # 1 N/cm^3 * 10 cm = 1e5 Pa, upward
+    100000.0
+    >>> abs(float(s[0, 0])) < 1e-9              # cos(90 deg) is 6e-17: rounding only
+    True
     """
     per_depth, leading = stress_per_depth(normals, velocities, law, two_sided=two_sided)
     depths = np.asarray(depths, dtype=float)
