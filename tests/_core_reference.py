@@ -99,8 +99,17 @@ def ray_hits(origin, direction, start, end, *, size):
     return t > 1e-9 * size and -1e-9 <= s <= 1 + 1e-9
 
 
-def loop_forces(segments, velocities, depths, width, coefficients, *, two_sided,
-                shadowing, moment_origin=(0.0, 0.0)):
+def loop_forces(
+    segments,
+    velocities,
+    depths,
+    width,
+    coefficients,
+    *,
+    two_sided,
+    shadowing,
+    moment_origin=(0.0, 0.0),
+):
     """Force (Fx, Fz) [N] and moment [N m] by a loop over elements.
 
     Parameters

@@ -44,8 +44,9 @@ def test_plate_pushed_straight_down(material, depth):
     scale = {"li2013-generic": 1.0, "poppy-lp": 0.254, "glass-beads": 0.33}[material] * ZETA
     plate = td.geometry.plate(length=0.025, width=0.038, attack_angle=0.0)
     for shadowing in (True, False):
-        hist = td.force_vs_depth(plate, law, gamma=np.radians(90), depths=[depth],
-                                 shadowing=shadowing)
+        hist = td.force_vs_depth(
+            plate, law, gamma=np.radians(90), depths=[depth], shadowing=shadowing
+        )
         fx, fz = hist.force[0]
         assert fz == pytest.approx(scale * 9.5e-4 * depth, rel=1e-12, abs=1e-12)
         assert abs(fx) <= 1e-12 * max(fz, 1.0)
@@ -145,8 +146,7 @@ def test_tilted_thin_plate_edge_on_is_not_screened_by_itself(generic, attack_deg
     # hand value: centre depth 6 - 2.5 |sin b| cm, F = depth A (alpha_z z - alpha_x e)
     ax, az = generic.alpha(b, -b)  # beta = -gamma = b
     depth = 0.06 - 0.025 * abs(math.sin(b))
-    np.testing.assert_allclose(plain.force[0], [-ax * 5e-4 * depth, az * 5e-4 * depth],
-                               rtol=1e-12)
+    np.testing.assert_allclose(plain.force[0], [-ax * 5e-4 * depth, az * 5e-4 * depth], rtol=1e-12)
 
 
 def test_box_at_45_deg_hand_value(generic):
@@ -196,10 +196,19 @@ class _SwappedLaw:
 
     def alpha(self, beta, gamma):
         c = self.c
-        az = (c["A[0,0]"] + c["A[1,0]"] * np.cos(2 * beta) + c["B[1,1]"] * np.sin(2 * beta + gamma)
-              + c["B[0,1]"] * np.sin(gamma) + c["B[-1,1]"] * np.sin(-2 * beta + gamma))
-        ax = (c["C[1,1]"] * np.sin(2 * beta + gamma) + c["C[0,1]"] * np.sin(gamma)
-              + c["C[-1,1]"] * np.sin(-2 * beta + gamma) + c["D[1,0]"] * np.cos(2 * beta))
+        az = (
+            c["A[0,0]"]
+            + c["A[1,0]"] * np.cos(2 * beta)
+            + c["B[1,1]"] * np.sin(2 * beta + gamma)
+            + c["B[0,1]"] * np.sin(gamma)
+            + c["B[-1,1]"] * np.sin(-2 * beta + gamma)
+        )
+        ax = (
+            c["C[1,1]"] * np.sin(2 * beta + gamma)
+            + c["C[0,1]"] * np.sin(gamma)
+            + c["C[-1,1]"] * np.sin(-2 * beta + gamma)
+            + c["D[1,0]"] * np.cos(2 * beta)
+        )
         return ax, az
 
 
@@ -230,8 +239,9 @@ def test_forces_do_not_depend_on_where_the_body_sits_in_its_frame(generic):
         base = td.force_vs_depth(box, generic, gamma=gamma, depths=[0.03, 0.05])
         for offset in [(-10.0, 3.0), (5.0, -7.0)]:
             moved = box.transformed(translation=offset)
-            hist = td.force_vs_depth(moved, generic, gamma=gamma, depths=[0.03, 0.05],
-                                     moment_point=offset)
+            hist = td.force_vs_depth(
+                moved, generic, gamma=gamma, depths=[0.03, 0.05], moment_point=offset
+            )
             np.testing.assert_allclose(hist.force, base.force, rtol=1e-9, atol=1e-12)
             np.testing.assert_allclose(hist.moment, base.moment, rtol=1e-9, atol=1e-12)
             np.testing.assert_array_equal(hist.leading, base.leading)
@@ -241,8 +251,9 @@ def test_trailing_faces_carry_nothing(generic):
     # every trailing element has exactly zero stress, at every depth and direction
     body = td.geometry.cylinder(radius=0.02, width=0.01)
     for gamma in np.radians([-90.0, -20.0, 0.0, 45.0, 90.0]):
-        hist = td.force_vs_depth(body, generic, gamma=gamma, depths=[0.01, 0.03, 0.08],
-                                 return_stresses=True)
+        hist = td.force_vs_depth(
+            body, generic, gamma=gamma, depths=[0.01, 0.03, 0.08], return_stresses=True
+        )
         assert np.all(hist.stresses[:, ~hist.leading] == 0.0)
         dot = body.normals @ td.kinematics.direction_from_intrusion_angle(gamma)
         np.testing.assert_array_equal(hist.leading, dot > 1e-9)
@@ -269,8 +280,7 @@ def test_simulate_translation_equals_force_vs_depth(generic):
     direction = td.kinematics.direction_from_intrusion_angle(gamma)
     depths = np.linspace(0.0, 0.06, 13)
     # wedge apex (lowest point) at z = -0.03 in its frame: start with the apex on the surface
-    motion = translation(direction=direction, distances=depths / math.sin(gamma),
-                         start=(0.0, 0.03))
+    motion = translation(direction=direction, distances=depths / math.sin(gamma), start=(0.0, 0.03))
     sim = td.simulate(body, generic, motion)
     fvd = td.force_vs_depth(body, generic, gamma=gamma, depths=depths)
     np.testing.assert_allclose(sim.depth, depths, atol=1e-15)
@@ -307,8 +317,11 @@ def test_every_preset_symmetric_bodies_pushed_down_no_sideways_force(name):
     # cos(2 beta) term: a flat plate pushed straight down then drifted with Fx = -0.02 Fz),
     # and a tilted thin plate feels the same force whichever order its points are given in
     law = td.materials.get(name)
-    for body in (td.geometry.plate(length=0.03, width=0.01), _box(),
-                 td.geometry.wedge(length=0.04, height=0.03, width=0.01)):
+    for body in (
+        td.geometry.plate(length=0.03, width=0.01),
+        _box(),
+        td.geometry.wedge(length=0.04, height=0.03, width=0.01),
+    ):
         fx, fz = td.force_vs_depth(body, law, gamma=np.pi / 2, depths=[0.05]).force[0]
         assert fz > 0 and abs(fx) <= 1e-12 * fz
     ends = np.array([[-0.01, -0.006], [0.01, 0.006]])
@@ -346,15 +359,20 @@ def test_slope_half_faces_parallel_to_the_motion_tie(generic):
 
 def test_force_history_records(generic):
     body = td.geometry.wedge(length=0.04, height=0.03, width=0.01)
-    hist = td.force_vs_depth(body, generic, gamma=0.7, depths=np.linspace(0, 0.05, 6),
-                             return_stresses=True)
+    hist = td.force_vs_depth(
+        body, generic, gamma=0.7, depths=np.linspace(0, 0.05, 6), return_stresses=True
+    )
     assert hist.depth.shape == (6,) and hist.force.shape == (6, 2)
     assert hist.moment.shape == (6,) and hist.area.shape == (6,)
     assert hist.leading.shape == hist.screened.shape == (body.count,)
     assert hist.stresses.shape == (6, body.count, 2)
     # per-element stresses integrate to the resultant
-    np.testing.assert_allclose(np.sum(hist.stresses * body.areas[:, None], axis=1), hist.force,
-                               rtol=1e-12, atol=1e-12 * np.abs(hist.force).max())
+    np.testing.assert_allclose(
+        np.sum(hist.stresses * body.areas[:, None], axis=1),
+        hist.force,
+        rtol=1e-12,
+        atol=1e-12 * np.abs(hist.force).max(),
+    )
     for name in ("depth", "force", "moment", "area", "leading", "screened", "stresses"):
         with pytest.raises(ValueError, match="read-only"):
             getattr(hist, name).flat[0] = 1
@@ -365,8 +383,9 @@ def test_thin_plate_point_order_never_matters_even_for_an_asymmetric_law():
     # flips the stored normal) must not change its force -- also under vertical motion, where
     # e follows the normal, and for a law without the mirror symmetry (a fitted full-series
     # law can have C[1,0], D[0,1], ... terms that break it at gamma = 90 deg)
-    law = td.laws.FourierLaw.from_mapping({"A[0,0]": 1.0e6, "C[1,0]": 2.0e5, "D[0,1]": 1.0e5,
-                                           "B[1,0]": 3.0e5})
+    law = td.laws.FourierLaw.from_mapping(
+        {"A[0,0]": 1.0e6, "C[1,0]": 2.0e5, "D[0,1]": 1.0e5, "B[1,0]": 3.0e5}
+    )
     ends = np.array([[-0.01, -0.006], [0.01, 0.006]])
     forward = td.geometry.polyline(ends, width=0.01, n_elements=5)
     backward = td.geometry.polyline(ends[::-1], width=0.01, n_elements=5)

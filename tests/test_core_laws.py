@@ -70,8 +70,9 @@ def test_horizontal_plate_dragged_sideways_hand_value():
 
 def test_generic_vertical_terms_sum_to_one():
     # LIT2: A00 + A10 + B11 + B01 + B-11 = 1, so zeta = alpha_z(0, 90 deg)
-    total = sum(td.materials.LI2013_GENERIC[k] for k in ("A[0,0]", "A[1,0]", "B[1,1]",
-                                                          "B[0,1]", "B[-1,1]"))
+    total = sum(
+        td.materials.LI2013_GENERIC[k] for k in ("A[0,0]", "A[1,0]", "B[1,1]", "B[0,1]", "B[-1,1]")
+    )
     assert total == pytest.approx(1.0, abs=1e-12)
     assert td.materials.LI2013_GENERIC == GENERIC
 

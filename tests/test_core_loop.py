@@ -31,17 +31,23 @@ def _star(count, seed):
 
 SHAPES = {
     "star": (_star(14, 1), True),
-    "u-outline": (np.array([[0, 0], [5, 0], [5, 3], [4, 3], [4, 1], [1, 1], [1, 3], [0, 3]]) * CM,
-                  True),
+    "u-outline": (
+        np.array([[0, 0], [5, 0], [5, 3], [4, 3], [4, 1], [1, 1], [1, 3], [0, 3]]) * CM,
+        True,
+    ),
     "w-polyline": (np.array([[0, 3], [1, 0], [2, 2], [3, 0], [4, 3]]) * CM, False),
-    "wavy-polyline": (np.stack([np.linspace(0, 0.06, 13),
-                                0.01 * np.sin(np.linspace(0, 7, 13))], -1), False),
+    "wavy-polyline": (
+        np.stack([np.linspace(0, 0.06, 13), 0.01 * np.sin(np.linspace(0, 7, 13))], -1),
+        False,
+    ),
     # right to left: stored normals point up, away from a downward motion
     "w-polyline-reversed": (np.array([[4, 3], [3, 0], [2, 2], [1, 0], [0, 3]]) * CM, False),
 }
 LAWS = {
-    "generic": (lambda: td.materials.get("li2013-generic"),
-                {k: v * 1e6 for k, v in GENERIC.items()}),
+    "generic": (
+        lambda: td.materials.get("li2013-generic"),
+        {k: v * 1e6 for k, v in GENERIC.items()},
+    ),
     "poppy-lp": (lambda: td.materials.get("poppy-lp"), {k: v * 1e6 for k, v in POPPY_LP.items()}),
 }
 #: an arbitrary full-series law: terms beyond the generic nine (A[0,1], B[1,0], D[0,1], ...)
@@ -86,13 +92,21 @@ def test_force_vs_depth_equals_loop(shape, law_name):
         if gamma_deg == 90.0:
             direction = (0.0, -1.0)
         for shadowing in (True, False):
-            hist = td.force_vs_depth(body, law, direction=direction, depths=depths,
-                                     shadowing=shadowing)
+            hist = td.force_vs_depth(
+                body, law, direction=direction, depths=depths, shadowing=shadowing
+            )
             forces, moments = [], []
             for depth in depths:
                 element_depths = [depth - (c[1] - z_low) for c, _, _ in mine]
-                f, m = loop_forces(segments, [direction] * len(segments), element_depths, WIDTH,
-                                   coefficients, two_sided=not closed, shadowing=shadowing)
+                f, m = loop_forces(
+                    segments,
+                    [direction] * len(segments),
+                    element_depths,
+                    WIDTH,
+                    coefficients,
+                    two_sided=not closed,
+                    shadowing=shadowing,
+                )
                 forces.append(f)
                 moments.append(m)
             _assert_close(hist.force, forces)
@@ -132,9 +146,16 @@ def test_simulate_with_rotation_equals_loop(shape):
                 for rx, rz in offsets
             ]
             element_depths = [0.004 - z for _, z in centres]
-            f, m = loop_forces(segments, element_velocities, element_depths, WIDTH, coefficients,
-                               two_sided=not closed, shadowing=shadowing,
-                               moment_origin=(px, pz))
+            f, m = loop_forces(
+                segments,
+                element_velocities,
+                element_depths,
+                WIDTH,
+                coefficients,
+                two_sided=not closed,
+                shadowing=shadowing,
+                moment_origin=(px, pz),
+            )
             forces.append(f)
             moments.append(m)
         _assert_close(hist.force, forces)

@@ -53,14 +53,14 @@ def _close(actual, expected, rtol=1e-10):
 
 
 @PROPERTY
-@given(points=star_polygons(), direction=directions, depths=depth_lists,
-       shadowing=st.booleans())
+@given(points=star_polygons(), direction=directions, depths=depth_lists, shadowing=st.booleans())
 def test_mirrored_motion_mirrors_fx_and_keeps_fz_closed(points, direction, depths, shadowing):
     body = td.geometry.outline(points, width=WIDTH)
     mirror = td.geometry.outline(points * [-1.0, 1.0], width=WIDTH)  # clockwise: reoriented
     hist = td.force_vs_depth(body, LAW, direction=direction, depths=depths, shadowing=shadowing)
-    back = td.force_vs_depth(mirror, LAW, direction=(-direction[0], direction[1]), depths=depths,
-                             shadowing=shadowing)
+    back = td.force_vs_depth(
+        mirror, LAW, direction=(-direction[0], direction[1]), depths=depths, shadowing=shadowing
+    )
     _close(back.force[:, 0], -hist.force[:, 0])
     _close(back.force[:, 1], hist.force[:, 1])
     _close(back.moment, -hist.moment)
@@ -78,8 +78,12 @@ def test_mirrored_motion_mirrors_fx_and_keeps_fz_open(points, direction, depths)
 
 
 @PROPERTY
-@given(length=st.floats(0.5, 6.0), height=st.floats(0.5, 6.0), depth=st.floats(0.0, 0.1),
-       factor=st.floats(0.0, 5.0))
+@given(
+    length=st.floats(0.5, 6.0),
+    height=st.floats(0.5, 6.0),
+    depth=st.floats(0.0, 0.1),
+    factor=st.floats(0.0, 5.0),
+)
 def test_prism_pushed_down_force_proportional_to_depth(length, height, depth, factor):
     # only the bottom leads and it sits at one depth: F(lambda d) = lambda F(d), and
     # Fz = alpha_z(0, 90) * length * width * d exactly (literature.md section 2, zeta = 1e6)
@@ -91,8 +95,12 @@ def test_prism_pushed_down_force_proportional_to_depth(length, height, depth, fa
 
 
 @PROPERTY
-@given(points=star_polygons(), direction=directions, extra=st.lists(st.floats(0.0, 0.05),
-       min_size=2, max_size=4), shadowing=st.booleans())
+@given(
+    points=star_polygons(),
+    direction=directions,
+    extra=st.lists(st.floats(0.0, 0.05), min_size=2, max_size=4),
+    shadowing=st.booleans(),
+)
 def test_fixed_submerged_set_scales_linearly_with_depth(points, direction, extra, shadowing):
     # once every element centre is submerged, the leading (and screened) set is fixed and
     # F(D) = sum_i w_i (D - h_i) is affine in D: F(D0 + s) - F(D0) = s * sum_i w_i for all s
@@ -100,13 +108,15 @@ def test_fixed_submerged_set_scales_linearly_with_depth(points, direction, extra
     full = float(np.ptp(points[:, 1]))  # height of the body: deeper than this, all submerged
     depths = full + np.concatenate([[0.0], extra])
     hist = td.force_vs_depth(body, LAW, direction=direction, depths=depths, shadowing=shadowing)
-    per_metre = td.force_vs_depth(body, LAW, direction=direction, depths=[full, full + 1.0],
-                                  shadowing=shadowing).force
+    per_metre = td.force_vs_depth(
+        body, LAW, direction=direction, depths=[full, full + 1.0], shadowing=shadowing
+    ).force
     slope = per_metre[1] - per_metre[0]
     # differences of forces: rounding is relative to the forces themselves
     scale = float(np.abs(hist.force).max())
-    np.testing.assert_allclose(hist.force - hist.force[0], (depths - full)[:, None] * slope,
-                               rtol=1e-9, atol=1e-12 * scale)
+    np.testing.assert_allclose(
+        hist.force - hist.force[0], (depths - full)[:, None] * slope, rtol=1e-9, atol=1e-12 * scale
+    )
 
 
 def _midpoints(points):
@@ -151,10 +161,20 @@ def test_splitting_open_profiles_changes_nothing(points, direction, extra):
     depth = float(np.ptp(points[:, 1])) + extra
     mids = (points[:-1] + points[1:]) / 2
     split = np.vstack([np.stack([points[:-1], mids], 1).reshape(-1, 2), points[-1:]])
-    a = td.force_vs_depth(td.geometry.polyline(points, width=WIDTH), LAW, direction=direction,
-                          depths=[depth], shadowing=False)
-    b = td.force_vs_depth(td.geometry.polyline(split, width=WIDTH), LAW, direction=direction,
-                          depths=[depth], shadowing=False)
+    a = td.force_vs_depth(
+        td.geometry.polyline(points, width=WIDTH),
+        LAW,
+        direction=direction,
+        depths=[depth],
+        shadowing=False,
+    )
+    b = td.force_vs_depth(
+        td.geometry.polyline(split, width=WIDTH),
+        LAW,
+        direction=direction,
+        depths=[depth],
+        shadowing=False,
+    )
     _close(b.force, a.force)
 
 
@@ -172,8 +192,13 @@ def test_permuting_elements_changes_nothing(points, direction, depths, seed):
 
 
 @PROPERTY
-@given(points=star_polygons(), others=st.lists(star_polygons(), min_size=1, max_size=3),
-       direction=directions, depths=depth_lists, extra=st.integers(1, 7))
+@given(
+    points=star_polygons(),
+    others=st.lists(star_polygons(), min_size=1, max_size=3),
+    direction=directions,
+    depths=depth_lists,
+    extra=st.integers(1, 7),
+)
 def test_zero_area_padding_changes_nothing(points, others, direction, depths, extra):
     body = td.geometry.outline(points, width=WIDTH)
     padded = body.padded(body.count + extra)
@@ -182,7 +207,7 @@ def test_zero_area_padding_changes_nothing(points, others, direction, depths, ex
     # padding adds exact zeros; only the summation order (BLAS blocking) may change
     _close(b.force, a.force, rtol=1e-12)
     _close(b.moment, a.moment, rtol=1e-12)
-    assert not b.screened[body.count:].any()
+    assert not b.screened[body.count :].any()
     bodies = [body] + [td.geometry.outline(p, width=WIDTH) for p in others]
     batch = td.geometry.stack(bodies)
     unit = np.asarray(direction) / math.hypot(*direction)

@@ -22,8 +22,9 @@ def generic():
 def _open_u():
     # thin U: left arm x = 0, bottom z = 0 (4 cm), right arm x = 4 cm, arms 3 cm tall;
     # 30 elements over 10 cm -> 9 per arm, 12 on the bottom
-    return td.geometry.polyline(np.array([[0, 3], [0, 0], [4, 0], [4, 3]]) * CM, width=0.01,
-                                n_elements=30)
+    return td.geometry.polyline(
+        np.array([[0, 3], [0, 0], [4, 0], [4, 3]]) * CM, width=0.01, n_elements=30
+    )
 
 
 def test_open_u_moving_sideways_and_down_screens_its_left_arm(generic):
@@ -105,8 +106,25 @@ def test_closed_u_outline_moving_sideways(generic):
 def test_closed_comb_outline_screens_both_inner_walls(generic):
     # "W"-like comb with three teeth and two slots (x = 1..2 and 3..4, z = 1..3 cm): moving
     # right, the +x-facing inner walls at x = 1 and x = 3 are screened, nothing else
-    points = np.array([[0, 0], [5, 0], [5, 3], [4, 3], [4, 1], [3, 1], [3, 3], [2, 3], [2, 1],
-                       [1, 1], [1, 3], [0, 3]]) * CM
+    points = (
+        np.array(
+            [
+                [0, 0],
+                [5, 0],
+                [5, 3],
+                [4, 3],
+                [4, 1],
+                [3, 1],
+                [3, 3],
+                [2, 3],
+                [2, 1],
+                [1, 1],
+                [1, 3],
+                [0, 3],
+            ]
+        )
+        * CM
+    )
     body = td.geometry.outline(points, width=0.01, n_elements=80)
     facing = np.isclose(body.normals[:, 0], 1.0)
     inner = facing & (np.isclose(body.centres[:, 0], 0.01) | np.isclose(body.centres[:, 0], 0.03))
@@ -128,8 +146,13 @@ CONVEX = {
     "box": lambda: td.geometry.box(length=0.04, height=0.02, width=0.01),
     "wedge": lambda: td.geometry.wedge(length=0.04, height=0.03, width=0.01),
     "hexagon": lambda: td.geometry.outline(
-        0.02 * np.stack([np.cos(np.arange(6) * np.pi / 3 + 0.1),
-                         np.sin(np.arange(6) * np.pi / 3 + 0.1)], -1), width=0.01, n_elements=36),
+        0.02
+        * np.stack(
+            [np.cos(np.arange(6) * np.pi / 3 + 0.1), np.sin(np.arange(6) * np.pi / 3 + 0.1)], -1
+        ),
+        width=0.01,
+        n_elements=36,
+    ),
 }
 GAMMAS_DEG = [-90.0, -60.0, -26.565051177, 0.0, 20.0, 26.565051177, 45.0, 63.43494882, 90.0]
 
@@ -143,8 +166,9 @@ def test_convex_bodies_screen_nothing(generic, name):
         for direction_sign in (1.0, -1.0):  # moving right and moving left
             d = td.kinematics.direction_from_intrusion_angle(gamma) * [direction_sign, 1.0]
             on = td.force_vs_depth(body, generic, direction=d, depths=[0.02, 0.06])
-            off = td.force_vs_depth(body, generic, direction=d, depths=[0.02, 0.06],
-                                    shadowing=False)
+            off = td.force_vs_depth(
+                body, generic, direction=d, depths=[0.02, 0.06], shadowing=False
+            )
             assert not on.screened.any(), (name, math.degrees(gamma), direction_sign)
             np.testing.assert_array_equal(on.force, off.force)
 

@@ -61,8 +61,10 @@ __all__ = [
     "PARALLEL_TOLERANCE",
     "VERTICAL_TOLERANCE",
     "depth_below",
+    "element_frame",
     "fold_attack_angle",
     "intrusion_angles",
+    "intrusion_cosines",
     "is_leading",
     "stress_direction_2d",
 ]
@@ -170,6 +172,91 @@ def intrusion_angles(normals, velocities):
     # tangent = (-n_z, n_e) in (e, z): tan(beta) = -n_e / n_z
     beta = fold_attack_angle(np.arctan2(-n_e, normals[..., 1]))
     return beta, gamma, sign
+
+
+def intrusion_cosines(normals, velocities):
+    """:func:`intrusion_angles` as ``cos 2beta, sin 2beta, cos gamma, sin gamma``.
+
+    The same rules, computed from the vectors with no (inverse) trigonometry:
+    with ``n_e = n_x e`` and ``t = (-n_z, n_e) / |n|`` the tangent,
+    ``cos 2beta = (n_z^2 - n_e^2) / |n|^2`` and ``sin 2beta = -2 n_z n_e / |n|^2``
+    (the sign of ``t`` cancels, which is the pi-periodicity in beta);
+    ``cos gamma = v_e / |v|`` and ``sin gamma = -v_z / |v|``.  The Fourier laws
+    need nothing else, so the core never evaluates an angle.
+
+    Parameters
+    ----------
+    normals : numpy.ndarray, shape (..., 2)
+        Normals (any non-zero length) [-].
+    velocities : numpy.ndarray, shape (..., 2)
+        Velocities [m/s]; zero velocity gives NaN.
+
+    Returns
+    -------
+    cos_2beta, sin_2beta, cos_gamma, sin_gamma, horizontal_sign : numpy.ndarray, shape (...)
+
+    Examples
+    --------
+    >>> [float(v) for v in intrusion_cosines(np.array([0.0, -1.0]), np.array([1.0, -1.0]))]
+    [1.0, 0.0, 0.7071067811865475, 0.7071067811865475, 1.0]
+    """
+    normals = np.asarray(normals, dtype=float)
+    velocities = np.asarray(velocities, dtype=float)
+    sign, vertical, speed = _horizontal_sign(normals, velocities)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inverse_speed = 1.0 / speed
+        cos_gamma = np.where(vertical, 0.0, np.abs(velocities[..., 0])) * inverse_speed
+        sin_gamma = -velocities[..., 1] * inverse_speed
+        nx, nz = normals[..., 0], normals[..., 1]
+        inverse_norm = 1.0 / (nx * nx + nz * nz)
+        cos_2beta = (nz * nz - nx * nx) * inverse_norm
+        sin_2beta = -2.0 * nz * nx * sign * inverse_norm
+    return cos_2beta, sin_2beta, cos_gamma, sin_gamma, sign
+
+
+def element_frame(normals, velocities, *, two_sided=False):
+    """Everything the 2D core needs per element, in one pass over the arrays.
+
+    Combines :func:`is_leading` and :func:`intrusion_cosines` (same rules,
+    shared intermediate values); for a two-sided element the normal of the side
+    facing the motion is used, so the order of a profile's points never
+    changes a force.
+
+    Parameters
+    ----------
+    normals, velocities : numpy.ndarray, shape (..., 2)
+    two_sided : bool
+
+    Returns
+    -------
+    cos_2beta, sin_2beta, cos_gamma, sin_gamma, horizontal_sign : numpy.ndarray, shape (...)
+    leading : numpy.ndarray of bool, shape (...)
+    """
+    nx, nz = normals[..., 0], normals[..., 1]
+    vx, vz = velocities[..., 0], velocities[..., 1]
+    dot = nx * vx + nz * vz
+    speed = np.sqrt(vx * vx + vz * vz)
+    lead_nx = nx  # horizontal part of the leading side's normal (n_z n_x does not change)
+    if two_sided:
+        lead_nx = np.where(dot < 0, -nx, nx)
+        leading = speed > 0
+    else:
+        leading = dot > PARALLEL_TOLERANCE * speed
+    abs_vx = np.abs(vx)
+    vertical = abs_vx <= VERTICAL_TOLERANCE * speed
+    sign = np.sign(vx)
+    if vertical.any():
+        from_normal = np.where(np.abs(lead_nx) > VERTICAL_TOLERANCE, np.sign(lead_nx), 1.0)
+        sign = np.where(vertical, from_normal, sign)
+        abs_vx = np.where(vertical, 0.0, abs_vx)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inverse_speed = 1.0 / speed
+        inverse_norm = 1.0 / (nx * nx + nz * nz)
+    cos_gamma = abs_vx * inverse_speed
+    sin_gamma = -vz * inverse_speed
+    cos_2beta = (nz * nz - nx * nx) * inverse_norm
+    sin_2beta = (-2.0 * inverse_norm) * (nz * nx * sign)
+    return cos_2beta, sin_2beta, cos_gamma, sin_gamma, sign, leading
 
 
 def is_leading(normals, velocities, *, two_sided=False):

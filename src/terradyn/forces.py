@@ -7,15 +7,50 @@ finite or deliberately NaN values); the friendly layer in
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 
-from terradyn.conventions import intrusion_angles, is_leading, stress_direction_2d
+from terradyn.conventions import (
+    element_frame,
+    intrusion_angles,
+    is_leading,
+    stress_direction_2d,
+)
 
 __all__ = ["element_stresses", "resultants", "stress_per_depth"]
 
 
+#: elements per block: small enough for the temporaries to stay in cache
+BLOCK_SIZE = 1 << 14
+#: threads for large inputs (NumPy releases the GIL in its loops)
+THREADS = min(2, os.cpu_count() or 1)
+
+
+def _stress_per_depth_block(normals, velocities, law, two_sided):
+    if hasattr(law, "alpha_from_cosines"):
+        *cosines, sign, leading = element_frame(normals, velocities, two_sided=two_sided)
+        alpha_x, alpha_z = law.alpha_from_cosines(*cosines)
+    else:
+        if two_sided:
+            # the side facing the motion gives the normal (see element_frame)
+            behind = np.sum(normals * velocities, axis=-1) < 0
+            normals = np.where(behind[..., None], -normals, normals)
+        leading = is_leading(normals, velocities, two_sided=two_sided)
+        beta, gamma, sign = intrusion_angles(normals, velocities)
+        alpha_x, alpha_z = law.alpha(beta, gamma)
+    per_depth = stress_direction_2d(alpha_x, alpha_z, sign)
+    # multiply by the mask (not np.where) so that NaN inputs stay NaN
+    return per_depth * leading[..., None], leading
+
+
 def stress_per_depth(normals, velocities, law, *, two_sided=False):
     """Stress per unit depth of each element and whether it leads.
+
+    Large inputs are cut into blocks of :data:`BLOCK_SIZE` elements (so that
+    temporaries stay in cache) and the blocks shared among :data:`THREADS`
+    threads; the result does not depend on either.
 
     Parameters
     ----------
@@ -23,7 +58,10 @@ def stress_per_depth(normals, velocities, law, *, two_sided=False):
         Unit normals in the fixed frame [-].
     velocities : numpy.ndarray, shape (..., n, 2)
         Element velocities [m/s] (broadcasting).
-    law : object with ``alpha(beta, gamma) -> (alpha_x, alpha_z)`` [N/m^3]
+    law : stress law
+        ``alpha(beta, gamma) -> (alpha_x, alpha_z)`` [N/m^3]; if it also has
+        ``alpha_from_cosines`` (as :class:`~terradyn.laws.FourierLaw` does),
+        that is used and no angle is ever evaluated.
     two_sided : bool
         Thin open profiles: every moving element leads.
 
@@ -36,18 +74,30 @@ def stress_per_depth(normals, velocities, law, *, two_sided=False):
     normals, velocities = np.broadcast_arrays(
         np.asarray(normals, dtype=float), np.asarray(velocities, dtype=float)
     )
-    if two_sided:
-        # a thin element leads on the side facing its motion: take that side's normal, so
-        # that the order of a profile's points never matters (under vertical motion ``e``
-        # follows the normal)
-        behind = np.sum(normals * velocities, axis=-1) < 0
-        normals = np.where(behind[..., None], -normals, normals)
-    beta, gamma, sign = intrusion_angles(normals, velocities)
-    leading = is_leading(normals, velocities, two_sided=two_sided)
-    alpha_x, alpha_z = law.alpha(beta, gamma)
-    per_depth = stress_direction_2d(alpha_x, alpha_z, sign)
-    # multiply by the mask (not np.where) so that NaN inputs stay NaN
-    return per_depth * leading[..., None], leading
+    shape = normals.shape[:-1]
+    size = int(np.prod(shape))
+    if size <= 2 * BLOCK_SIZE:
+        return _stress_per_depth_block(normals, velocities, law, two_sided)
+    flat_normals = normals.reshape(size, 2)
+    flat_velocities = velocities.reshape(size, 2)
+    per_depth = np.empty((size, 2))
+    leading = np.empty(size, dtype=bool)
+
+    def work(starts):
+        for start in starts:
+            block = slice(start, min(size, start + BLOCK_SIZE))
+            per_depth[block], leading[block] = _stress_per_depth_block(
+                flat_normals[block], flat_velocities[block], law, two_sided
+            )
+
+    starts = np.arange(0, size, BLOCK_SIZE)
+    threads = min(THREADS, len(starts))
+    if threads > 1:  # each thread takes a contiguous run of blocks
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            list(pool.map(work, np.array_split(starts, threads)))
+    else:
+        work(starts)
+    return per_depth.reshape((*shape, 2)), leading.reshape(shape)
 
 
 def element_stresses(normals, velocities, depths, law, *, two_sided=False, active=None):

@@ -64,6 +64,13 @@ class Material:
         """Stress per unit depth (alpha_x, alpha_z) [N/m^3] at beta, gamma [rad]."""
         return self.law.alpha(attack_angle, intrusion_angle)
 
+    def alpha_from_cosines(self, cos_2beta, sin_2beta, cos_gamma, sin_gamma):
+        """:meth:`alpha` from the cos and sin of ``2 beta`` and ``gamma`` [N/m^3]."""
+        if hasattr(self.law, "alpha_from_cosines"):
+            return self.law.alpha_from_cosines(cos_2beta, sin_2beta, cos_gamma, sin_gamma)
+        beta = 0.5 * np.arctan2(sin_2beta, cos_2beta)
+        return self.alpha(beta, np.arctan2(sin_gamma, cos_gamma))
+
     @property
     def vertical_scale(self):
         """``alpha_z`` of a horizontal plate pushed straight down [N/m^3]."""

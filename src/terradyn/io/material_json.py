@@ -64,8 +64,11 @@ def material_from_dict(data, *, source="material"):
         _fail(source, "expected a JSON object at the top level")
     unknown = [key for key in data if key not in FIELDS]
     if unknown:
-        _fail(source, f"unknown field(s) {unknown}; expected only {list(FIELDS)} "
-                      "(put free-form data under 'provenance')")
+        _fail(
+            source,
+            f"unknown field(s) {unknown}; expected only {list(FIELDS)} "
+            "(put free-form data under 'provenance')",
+        )
     if data.get("format", "terradyn-material") != "terradyn-material":
         _fail(source, f"field 'format': expected 'terradyn-material', got {data['format']!r}")
     if data.get("version", 1) != 1:

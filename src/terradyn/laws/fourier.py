@@ -164,27 +164,30 @@ def design_matrix(terms, attack_angle, intrusion_angle):
     return np.stack(columns, axis=-1)
 
 
-def _phase_functions(pairs, beta, gamma):
-    """``{(m, n): (cos(phi), sin(phi))}``, ``phi = 2 m beta + n gamma``.
+def _rotation_power(cos, sin, power):
+    """cos and sin of ``power`` times an angle given by its cos and sin."""
+    if power == 0:
+        return 1.0, 0.0
+    c, s = cos, sin if power > 0 else -sin
+    result_c, result_s = c, s
+    for _ in range(abs(power) - 1):
+        result_c, result_s = result_c * c - result_s * s, result_s * c + result_c * s
+    return result_c, result_s
 
-    For the terms of the Li form (``|m| <= 1``, ``n`` in 0, 1) the values come
-    from cos/sin of ``2 beta`` and ``gamma`` by the angle-addition formulas: four
-    trigonometric evaluations per element for any number of terms (equal to the
-    direct evaluation to rounding).  Other phases are evaluated directly.
+
+def _phase_functions(pairs, cos_2b, sin_2b, cos_g, sin_g):
+    """``{(m, n): (cos(phi), sin(phi))}``, ``phi = 2 m beta + n gamma``, from the
+    cos and sin of ``2 beta`` and ``gamma`` by angle addition: no trigonometric
+    evaluation at all, for any term set (equal to direct evaluation to rounding).
     """
-    small = {(m, n) for m, n in pairs if abs(m) <= 1 and n in (0, 1)}
-    if any(m != 0 for m, _ in small):
-        cos_2b, sin_2b = np.cos(2.0 * beta), np.sin(2.0 * beta)
-    if any(n == 1 for _, n in small):
-        cos_g, sin_g = np.cos(gamma), np.sin(gamma)
     out = {}
     for m, n in pairs:
-        if (m, n) not in small:
-            phase = 2.0 * m * beta + n * gamma
-            out[(m, n)] = (np.cos(phase), np.sin(phase))
+        c, s = _rotation_power(cos_2b, sin_2b, m)
+        if n == 0:
+            out[(m, n)] = (c, s)
             continue
-        c, s = (1.0, 0.0) if m == 0 else (cos_2b, m * sin_2b)  # of 2 m beta
-        out[(m, n)] = (c, s) if n == 0 else (c * cos_g - s * sin_g, s * cos_g + c * sin_g)
+        cn, sn = _rotation_power(cos_g, sin_g, n)
+        out[(m, n)] = (c * cn - s * sn, s * cn + c * sn)
     return out
 
 
@@ -261,14 +264,40 @@ class FourierLaw:
         alpha_x, alpha_z : numpy.ndarray
             [N/m^3]; ``alpha_x > 0`` is drag, ``alpha_z > 0`` supports.
         """
-        # summed term by term (a loop over the few terms, not over elements), without the
-        # (..., k) design matrix; see _phase_functions for the trigonometry
         beta, gamma = np.broadcast_arrays(
             np.asarray(attack_angle, dtype=float), np.asarray(intrusion_angle, dtype=float)
         )
+        two_beta = 2.0 * beta
+        return self.alpha_from_cosines(
+            np.cos(two_beta), np.sin(two_beta), np.cos(gamma), np.sin(gamma)
+        )
+
+    def alpha_from_cosines(self, cos_2beta, sin_2beta, cos_gamma, sin_gamma):
+        """:meth:`alpha` from the cos and sin of ``2 beta`` and ``gamma``.
+
+        The core calls this with values computed from normals and velocities
+        without any trigonometry (:func:`terradyn.conventions.intrusion_cosines`);
+        the law is then a few multiply-adds per element.
+
+        Parameters
+        ----------
+        cos_2beta, sin_2beta, cos_gamma, sin_gamma : numpy.ndarray
+            Broadcasting arrays [-].
+
+        Returns
+        -------
+        alpha_x, alpha_z : numpy.ndarray
+            [N/m^3].
+        """
+        # summed term by term: a loop over the few terms, not over elements
+        shape = np.broadcast_shapes(
+            *(np.shape(a) for a in (cos_2beta, sin_2beta, cos_gamma, sin_gamma))
+        )
         parsed = [parse_term(name) for name in self.terms]
-        functions = _phase_functions({(m, n) for _, m, n in parsed}, beta, gamma)
-        alpha_x, alpha_z = np.zeros(beta.shape), np.zeros(beta.shape)
+        functions = _phase_functions(
+            {(m, n) for _, m, n in parsed}, cos_2beta, sin_2beta, cos_gamma, sin_gamma
+        )
+        alpha_x, alpha_z = np.zeros(shape), np.zeros(shape)
         for (component, m, n), value in zip(parsed, self.values, strict=True):
             target = alpha_z if _VERTICAL[component] else alpha_x
             target += value * functions[(m, n)][0 if _COSINE[component] else 1]
