@@ -85,9 +85,12 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
     half = tangents_of(normals) * (lengths[..., None] / 2)
     start = centres - half
     edge = 2 * half
-    u_centre, w_centre = centres @ d, centres @ p  # (B, n)
-    u_start, w_start = start @ d, start @ p
-    u_edge, w_edge = edge @ d, edge @ p
+    def along(vectors, axis):  # elementwise (not BLAS): the same bits whatever the batch
+        return vectors[..., 0] * axis[0] + vectors[..., 1] * axis[1]
+
+    u_centre, w_centre = along(centres, d), along(centres, p)  # (B, n)
+    u_start, w_start = along(start, d), along(start, p)
+    u_edge, w_edge = along(edge, d), along(edge, p)
     valid = lengths > 0
     crossable = valid & (w_edge != 0)
     with np.errstate(divide="ignore"):
@@ -176,15 +179,17 @@ def _piecewise_linear_sum(weights, heights, depths):
     cumulative_wh = np.concatenate(
         [np.zeros((batch, 1, 2)), np.cumsum(w * h[..., None], axis=1)], axis=1
     )
-    # count[b, k] = number of heights strictly below depths[k] (one searchsorted for all rows)
-    low = min(float(h.min()), float(depths.min()))
-    span = max(float(h.max()), float(depths.max())) - low + 1.0
-    offset = (np.arange(batch) * 4 * span)[:, None]
-    flat_h = ((h - low) + offset).ravel()
-    flat_d = ((depths[None, :] - low) + offset).ravel()
-    count = np.searchsorted(flat_h, flat_d, side="left").reshape(batch, len(depths))
-    count -= np.arange(batch)[:, None] * n
-    np.clip(count, 0, n, out=count)
+    # count[b, k] = number of heights strictly below depths[k], by merging the depths
+    # into each row's heights with one stable argsort (depths first, so that a depth
+    # equal to a height sorts before it): exact, and independent of the other rows
+    k = len(depths)
+    merged = np.concatenate([np.broadcast_to(depths, (batch, k)), h], axis=1)
+    order_merged = np.argsort(merged, axis=1, kind="stable")
+    rank = np.empty_like(order_merged)
+    np.put_along_axis(rank, order_merged, np.arange(n + k)[None, :], axis=1)
+    depth_rank = np.empty(k, dtype=rank.dtype)
+    depth_rank[np.argsort(depths, kind="stable")] = np.arange(k)
+    count = rank[:, :k] - depth_rank[None, :]
     total_w = np.take_along_axis(cumulative_w, count[..., None], axis=1)  # (B, k, 2)
     total_wh = np.take_along_axis(cumulative_wh, count[..., None], axis=1)
     return depths[None, :, None] * total_w - total_wh
