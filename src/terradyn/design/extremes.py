@@ -1,0 +1,114 @@
+"""Extremes of a sweep table: top and bottom shapes, and the Pareto front.
+
+All functions take the sweep table (a :class:`pyarrow.Table` or a mapping of
+column name to array, see :mod:`terradyn.design.sweep`) and return row
+indices into it, so the caller can take any columns it likes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["column", "extremes", "gamma_rows", "pareto_front"]
+
+
+def column(table, name):
+    """One column of a table as a NumPy array.
+
+    Raises
+    ------
+    ValueError
+        If the table has no such column (the message lists the columns).
+    """
+    names = list(table.column_names) if hasattr(table, "column_names") else list(table)
+    if name not in names:
+        raise ValueError(f"column: the table has no column {name!r}; it has {names}")
+    values = table.column(name) if hasattr(table, "column_names") else table[name]
+    return np.asarray(values.to_numpy() if hasattr(values, "to_numpy") else values)
+
+
+def gamma_rows(table, gamma_deg):
+    """Indices of the rows at one intrusion angle [deg] (to 1e-6 deg).
+
+    Raises
+    ------
+    ValueError
+        If no row has that angle (the message lists the angles present).
+    """
+    gammas = column(table, "gamma_deg")
+    rows = np.flatnonzero(np.abs(gammas - float(gamma_deg)) <= 1e-6)
+    if rows.size == 0:
+        raise ValueError(
+            f"gamma_deg: no rows at {gamma_deg} deg; the table has {sorted(set(gammas.tolist()))}"
+        )
+    return rows
+
+
+def extremes(table, *, by="fz_N", k=5, gamma_deg=None):
+    """Rows of the ``k`` largest and ``k`` smallest values of a column.
+
+    Parameters
+    ----------
+    table : pyarrow.Table or mapping
+    by : str
+        Column to rank by (e.g. ``"fz_N"`` or ``"stress_Pa"``).
+    k : int
+        How many at each end.
+    gamma_deg : float, optional
+        Restrict to one intrusion angle [deg].
+
+    Returns
+    -------
+    top, bottom : numpy.ndarray of int
+        Row indices, best first / worst first.  Ties are broken by the lower
+        shape index; NaN values are never chosen.
+
+    Examples
+    --------
+    >>> t = {"shape": np.arange(4), "gamma_deg": np.full(4, 90.0),
+    ...      "fz_N": np.array([1.0, 3.0, 2.0, np.nan])}
+    >>> top, bottom = extremes(t, k=1)
+    >>> top.tolist(), bottom.tolist()
+    ([1], [0])
+    """
+    if isinstance(k, bool) or int(k) != k or int(k) < 1:
+        raise ValueError(f"k: expected a positive integer, got {k!r}")
+    rows = np.arange(len(column(table, "shape"))) if gamma_deg is None else gamma_rows(
+        table, gamma_deg
+    )
+    values = column(table, by)[rows]
+    shapes = column(table, "shape")[rows]
+    finite = np.isfinite(values)
+    rows, values, shapes = rows[finite], values[finite], shapes[finite]
+    top = rows[np.lexsort((shapes, -values))][: int(k)]
+    bottom = rows[np.lexsort((shapes, values))][: int(k)]
+    return top, bottom
+
+
+def pareto_front(table, *, gamma_deg, force="fz_N", area="area_m2"):
+    """Rows on the Pareto front of largest force for least area at one angle.
+
+    A shape is on the front when no other shape has an area no larger and a
+    force strictly larger, or the same force with a strictly smaller area.
+
+    Returns
+    -------
+    numpy.ndarray of int
+        Row indices, by increasing area (so increasing force).
+
+    Examples
+    --------
+    >>> t = {"shape": np.arange(4), "gamma_deg": np.full(4, 45.0),
+    ...      "fz_N": np.array([1.0, 3.0, 2.0, 3.0]), "area_m2": np.array([1.0, 2.0, 3.0, 4.0])}
+    >>> pareto_front(t, gamma_deg=45).tolist()
+    [0, 1]
+    """
+    rows = gamma_rows(table, gamma_deg)
+    f = column(table, force)[rows]
+    a = column(table, area)[rows]
+    keep = np.isfinite(f) & np.isfinite(a)
+    rows, f, a = rows[keep], f[keep], a[keep]
+    order = np.lexsort((-f, a))  # by area, then largest force first
+    f_sorted = f[order]
+    best_before = np.concatenate([[-np.inf], np.maximum.accumulate(f_sorted)[:-1]])
+    return rows[order[f_sorted > best_before]]
