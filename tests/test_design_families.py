@@ -87,7 +87,7 @@ def test_elements_geometry(family):
     assert np.all(bottom[..., 1] < 0)  # a graph traversed left to right: normals point down
     assert np.all(body.normals[:, family.n_elements :] == [0.0, 1.0])
     # bottom elements of nearly equal length (equal arc length on a dense polyline with
-    # 8 samples per element in x: steep parts are sampled more coarsely in arc length)
+    # 4 samples per element in x: steep parts are sampled more coarsely in arc length)
     lengths = body.lengths[:, : family.n_elements]
     assert np.all(np.ptp(lengths, axis=1) <= 0.3 * lengths.mean(axis=1))
 
@@ -164,3 +164,14 @@ def test_bad_indices_and_depths(family):
         family.index_of([0.007] * 5)
     with pytest.raises(ValueError, match="free_depths"):
         family.elements_from_depths([[0.01, 0.01, 0.0, 0.01, 0.01]])
+
+
+def test_enclosed_area_of_elements_equals_the_shoelace_area(family):
+    from terradyn.design.families import enclosed_area
+
+    indices = np.arange(0, 7776, 131)
+    shoelace = family.cross_section_area(family.control_depths(indices))
+    np.testing.assert_allclose(enclosed_area(family.elements(indices)), shoelace, rtol=1e-12)
+    # hand: a 6 cm x 2 cm box encloses 12 cm^2
+    box = td.geometry.box(length=0.06, height=0.02, width=0.01)
+    assert float(enclosed_area(box)) == pytest.approx(12e-4, rel=1e-12)

@@ -42,9 +42,9 @@ from scipy.interpolate import PchipInterpolator
 from terradyn.conventions import CM
 from terradyn.geometry.elements import Elements
 
-__all__ = ["FootpadFamily", "default_family"]
+__all__ = ["FootpadFamily", "default_family", "enclosed_area"]
 
-_DENSE_PER_ELEMENT = 8  # dense samples per bottom element for the arc-length resampling
+_DENSE_PER_ELEMENT = 4  # dense samples per bottom element for the arc-length resampling
 
 
 def _positive(value, name):
@@ -411,6 +411,16 @@ class FootpadFamily:
         v = self.outline_vertices(free_depths)
         x, z = v[..., 0], v[..., 1]
         return 0.5 * np.sum(x * np.roll(z, -1, axis=1) - np.roll(x, -1, axis=1) * z, axis=1)
+
+
+def enclosed_area(body):
+    """Area enclosed by closed outlines given as elements [m^2], shape batch.
+
+    ``oint x dz`` edge by edge: on a straight edge ``x`` is linear, so the
+    integral is ``x_centre * dz`` with ``dz = tangent_z * length = n_x *
+    length`` (counter-clockwise outlines give positive areas; padding adds 0).
+    """
+    return np.sum(body.centres[..., 0] * body.normals[..., 0] * body.lengths, axis=-1)
 
 
 def _evaluate_rows(spline, x):

@@ -35,22 +35,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from terradyn.conventions import intrusion_angles, is_leading, stress_direction_2d
 from terradyn.forces import stress_per_depth
 from terradyn.geometry.elements import tangents_of
+from terradyn.laws.fourier import FourierLaw, parse_term
 
 __all__ = ["screened_translation", "translation_force_curves"]
-
-_BLOCK_PAIRS = 1 << 18  # pair tests per block: keeps the temporaries in cache
-
-
-def _compact(mask):
-    """Column indices of the True entries of each row, left-aligned, padded:
-    ``(index (B, m), valid (B, m))`` with ``m`` the largest row count."""
-    order = np.argsort(~mask, axis=1, kind="stable")
-    width = int(mask.sum(axis=1).max()) if mask.size else 0
-    index = order[:, :width]
-    return index, np.take_along_axis(mask, index, axis=1)
-
 
 def screened_translation(centres, normals, lengths, direction, leading, *, two_sided=False):
     """Leading elements screened by another part of their body, for a
@@ -98,35 +88,47 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
     eps_t = 1e-9 * np.max(lengths, axis=-1) * n  # (B,)
     eps_s = 1e-9
     out = np.zeros((batch, n), dtype=bool)
-    rows = np.arange(batch)[:, None]
-    # cast rays only from leading elements: gather them into a compact (B, r) block
-    origin, origin_valid = _compact(leading)
-    if origin.shape[1] == 0:
-        return out
     # a ray that leaves a closed body can only be stopped where it enters the body
     # again, i.e. on an element with n . d <= 0 (a crossing of an exiting element,
     # or a vertex of one, comes after or with such an entry); two-sided bodies:
     # every element can stop a ray
     targets_mask = crossable if two_sided else crossable & ~leading
-    target, target_valid = _compact(targets_mask)
-    if target.shape[1] == 0:
+    o_row, o_col = np.nonzero(leading)  # rays, row-major
+    t_row, t_col = np.nonzero(targets_mask)  # obstacles
+    if o_row.size == 0 or t_row.size == 0:
         return out
-    u_o, w_o = u_centre[rows, origin], w_centre[rows, origin]
-    threshold = u_o + eps_t[:, None]  # t > eps_t  <=>  u_hit > u_o + eps_t
-    u_s, w_s = u_start[rows, target], w_start[rows, target]
-    u_e, inv = u_edge[rows, target], np.where(target_valid, inverse[rows, target], 0.0)
-    rays, stops = origin.shape[1], target.shape[1]
-    step = max(1, _BLOCK_PAIRS // max(1, rays * stops))
-    for first in range(0, batch, step):
-        b = slice(first, min(batch, first + step))
-        s = (w_o[b, :, None] - w_s[b, None, :]) * inv[b, None, :]  # (b, r, q)
-        hit = (s >= -eps_s) & (s <= 1 + eps_s)
-        hit &= (u_s[b, None, :] + s * u_e[b, None, :]) > threshold[b, :, None]
-        hit &= target_valid[b, None, :]
-        if two_sided:
-            hit &= origin[b, :, None] != target[b, None, :]
-        found = hit.any(axis=-1) & origin_valid[b]
-        np.put_along_axis(out[b], origin[b], found, axis=1)
+    w_o = w_centre[o_row, o_col]
+    threshold = u_centre[o_row, o_col] + eps_t[o_row]  # t > eps_t <=> u_hit > u_o + eps_t
+    w_s, w_e = w_start[t_row, t_col], w_edge[t_row, t_col]
+    u_s, u_e, inv = u_start[t_row, t_col], u_edge[t_row, t_col], inverse[t_row, t_col]
+    # candidate pairs by interval stabbing: the rays whose w lies in (a slightly widened)
+    # w-range of each obstacle; rows are kept apart by an offset per row
+    scale = float(np.max(np.abs(w_centre[lengths > 0]), initial=0.0)) + float(
+        np.max(np.abs(w_edge), initial=0.0)
+    )
+    stride = 4.0 * scale + 1.0
+    key = w_o + o_row * stride
+    order = np.argsort(key, kind="stable")
+    key = key[order]
+    pad = 4e-9 * np.abs(w_e) + 1e-12 + 8 * np.spacing(stride * batch)
+    low = np.minimum(w_s, w_s + w_e) - pad + t_row * stride
+    high = np.maximum(w_s, w_s + w_e) + pad + t_row * stride
+    first = np.searchsorted(key, low, side="left")
+    count = np.searchsorted(key, high, side="right") - first
+    pairs = int(count.sum())
+    if pairs == 0:
+        return out
+    obstacle = np.repeat(np.arange(t_row.size), count)
+    position = first[obstacle] + np.arange(pairs) - np.repeat(np.cumsum(count) - count, count)
+    ray = order[position]
+    # the exact test of the general ray cast, on the candidate pairs only
+    s = (w_o[ray] - w_s[obstacle]) * inv[obstacle]
+    hit = (s >= -eps_s) & (s <= 1 + eps_s)
+    hit &= (u_s[obstacle] + s * u_e[obstacle]) > threshold[ray]
+    if two_sided:
+        hit &= o_col[ray] != t_col[obstacle]
+    found = ray[hit]
+    out[o_row[found], o_col[found]] = True
     return out & leading
 
 
@@ -155,8 +157,9 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True):
     """
     direction = np.asarray(direction, dtype=float)
     depths = np.asarray(depths, dtype=float)
-    velocities = np.broadcast_to(direction, body.centres.shape)
-    per_depth, leading = stress_per_depth(body.normals, velocities, law, two_sided=body.two_sided)
+    per_depth, leading = translation_stress_per_depth(
+        body.normals, direction, law, two_sided=body.two_sided
+    )
     active = body.areas
     if shadowing:
         shaded = screened_translation(
@@ -168,28 +171,93 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True):
     return _piecewise_linear_sum(weights, heights, depths), heights
 
 
+def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
+    """:func:`terradyn.forces.stress_per_depth` for one direction of motion.
+
+    The angles and the leading test are the core's
+    (:func:`terradyn.conventions.intrusion_angles`, :func:`~terradyn.
+    conventions.is_leading`).  Under translation the intrusion angle is the
+    same for every element, so a Fourier law (:class:`~terradyn.laws.
+    FourierLaw`, or a Material holding one) is evaluated by the angle-sum
+    identities ``cos(2 m beta + n gamma) = cos(2 m beta) cos(n gamma) -
+    sin(2 m beta) sin(n gamma)`` (and likewise for sin): two transcendental
+    functions per element instead of two per term.  Any other law is called
+    as ``law.alpha(beta, gamma)``.
+
+    Returns
+    -------
+    per_depth : numpy.ndarray, shape (..., n, 2)
+        [N/m^3], zero on trailing elements.
+    leading : numpy.ndarray of bool, shape (..., n)
+    """
+    normals = np.asarray(normals, dtype=float)
+    velocities = np.broadcast_to(np.asarray(direction, dtype=float), normals.shape)
+    inner = getattr(law, "law", law)
+    if not isinstance(inner, FourierLaw):
+        return stress_per_depth(normals, velocities, law, two_sided=two_sided)
+    beta, gamma, sign = intrusion_angles(normals, velocities)
+    leading = is_leading(normals, velocities, two_sided=two_sided)
+    common = gamma.flat[0] if gamma.size else 0.0
+    if gamma.size and not np.all(gamma == common):
+        alpha_x, alpha_z = inner.alpha(beta, gamma)
+    else:
+        alpha_x, alpha_z = _fourier_at_one_gamma(inner, beta, float(common))
+    per_depth = stress_direction_2d(alpha_x, alpha_z, sign)
+    return per_depth * leading[..., None], leading
+
+
+def _fourier_at_one_gamma(law, beta, gamma):
+    """``law.alpha(beta, gamma)`` for a scalar ``gamma`` by the angle-sum identities."""
+    coefficients = {}  # |m| -> [cos-part z, sin-part z, cos-part x, sin-part x]
+    for name, value in zip(law.terms, law.values, strict=True):
+        component, m, n = parse_term(name)
+        cos_n, sin_n = np.cos(n * gamma), np.sin(n * gamma)
+        sign_m = 1.0 if m >= 0 else -1.0
+        # cos(2m b + n g) = cos(2|m| b) cos(n g) - sign(m) sin(2|m| b) sin(n g)
+        # sin(2m b + n g) = sign(m) sin(2|m| b) cos(n g) + cos(2|m| b) sin(n g)
+        if component in "AC":
+            cos_part, sin_part = value * cos_n, -value * sign_m * sin_n
+        else:
+            cos_part, sin_part = value * sin_n, value * sign_m * cos_n
+        slot = coefficients.setdefault(abs(m), [0.0, 0.0, 0.0, 0.0])
+        offset = 0 if component in "AB" else 2
+        slot[offset] += cos_part
+        slot[offset + 1] += sin_part
+    alpha_z = np.zeros_like(beta)
+    alpha_x = np.zeros_like(beta)
+    for m, (cz, sz, cx, sx) in sorted(coefficients.items()):
+        if m == 0:
+            alpha_z = alpha_z + cz
+            alpha_x = alpha_x + cx
+            continue
+        cos_m, sin_m = np.cos(2 * m * beta), np.sin(2 * m * beta)
+        alpha_z = alpha_z + cz * cos_m + sz * sin_m
+        alpha_x = alpha_x + cx * cos_m + sx * sin_m
+    return alpha_x, alpha_z
+
+
 def _piecewise_linear_sum(weights, heights, depths):
-    """``sum_n weights[b, n] * max(0, depths[k] - heights[b, n])`` -> (B, k, 2)."""
-    batch, n = heights.shape
-    order = np.argsort(heights, axis=1)
-    rows = np.arange(batch)[:, None]
-    h = heights[rows, order]  # (B, n) ascending
-    w = weights[rows, order]  # (B, n, 2)
-    cumulative_w = np.concatenate([np.zeros((batch, 1, 2)), np.cumsum(w, axis=1)], axis=1)
-    cumulative_wh = np.concatenate(
-        [np.zeros((batch, 1, 2)), np.cumsum(w * h[..., None], axis=1)], axis=1
-    )
-    # count[b, k] = number of heights strictly below depths[k], by merging the depths
-    # into each row's heights with one stable argsort (depths first, so that a depth
-    # equal to a height sorts before it): exact, and independent of the other rows
+    """``sum_n weights[b, n] * max(0, depths[k] - heights[b, n])`` -> (B, k, 2).
+
+    Element ``n`` is submerged from the first depth index ``j_n`` with
+    ``depths[j] > heights[n]`` on (one ``searchsorted`` on the sorted depths);
+    the sums of ``w`` and ``w h`` over submerged elements are then cumulative
+    sums over depth of per-depth bins (``bincount``), and
+    ``F_k = depths[k] W_k - H_k``.  Exact in its decisions, ``O(B (n + k))``,
+    and each row independent of the others.
+    """
+    batch = heights.shape[0]
+    order = np.argsort(depths, kind="stable")
+    ordered = depths[order]
     k = len(depths)
-    merged = np.concatenate([np.broadcast_to(depths, (batch, k)), h], axis=1)
-    order_merged = np.argsort(merged, axis=1, kind="stable")
-    rank = np.empty_like(order_merged)
-    np.put_along_axis(rank, order_merged, np.arange(n + k)[None, :], axis=1)
-    depth_rank = np.empty(k, dtype=rank.dtype)
-    depth_rank[np.argsort(depths, kind="stable")] = np.arange(k)
-    count = rank[:, :k] - depth_rank[None, :]
-    total_w = np.take_along_axis(cumulative_w, count[..., None], axis=1)  # (B, k, 2)
-    total_wh = np.take_along_axis(cumulative_wh, count[..., None], axis=1)
-    return depths[None, :, None] * total_w - total_wh
+    first = np.searchsorted(ordered, heights, side="right")  # (B, n) in 0..k
+    bins = (np.arange(batch)[:, None] * (k + 1) + first).ravel()
+    sums = []
+    for values in (weights[..., 0], weights[..., 1], weights[..., 0] * heights,
+                   weights[..., 1] * heights):  # fmt: skip
+        binned = np.bincount(bins, values.ravel(), minlength=batch * (k + 1))
+        sums.append(np.cumsum(binned.reshape(batch, k + 1)[:, :k], axis=1))
+    force = np.stack([ordered * sums[0] - sums[2], ordered * sums[1] - sums[3]], axis=-1)
+    result = np.empty_like(force)
+    result[:, order] = force
+    return result

@@ -50,7 +50,7 @@ from pathlib import Path
 import numpy as np
 from scipy.integrate import trapezoid
 
-from terradyn.design.families import FootpadFamily
+from terradyn.design.families import FootpadFamily, enclosed_area
 from terradyn.design.kernel import translation_force_curves
 from terradyn.io.atomic import atomic_path, write_text_atomic
 from terradyn.io.material_json import material_to_dict
@@ -243,7 +243,7 @@ def _compute(spec, start, stop):
     body = family.elements_from_depths(free)
     depths = spec.depths
     bottom = np.arange(body.count) < family.n_elements  # (n,)
-    section = family.cross_section_area(free)
+    section = enclosed_area(body)
     per_gamma = []
     curves = []
     for gamma in spec.gammas:
