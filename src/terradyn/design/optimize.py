@@ -1,0 +1,274 @@
+"""Optimisation past the grid: control depths as continuous variables.
+
+The free control depths of a :class:`~terradyn.design.FootpadFamily` become
+continuous variables in ``bounds`` (default: from the smallest to the largest
+level), and :func:`scipy.optimize.differential_evolution` (seeded, vectorised
+over its population) searches for the largest vertical force ``Fz`` at the
+final depth, or the largest stress ``Fz / area``, at one intrusion angle or
+averaged over several, optionally with the contact area held under a budget
+(a constraint, handled by SciPy's feasibility rules).  The same objective is
+evaluated on every grid member first; the best grid member seeds the search,
+so the result is never worse than the grid, and the report says by how much
+it is better.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import NonlinearConstraint, differential_evolution
+
+from terradyn.design.families import FootpadFamily
+from terradyn.design.kernel import translation_force_curves
+from terradyn.kinematics import direction_from_intrusion_angle
+
+__all__ = ["METRICS", "OptimizationResult", "evaluate", "optimize"]
+
+#: what can be maximised
+METRICS = ("force", "stress")
+_GRID_BATCH = 4096
+
+
+@dataclass(frozen=True)
+class OptimizationResult:
+    """Best shape found past the grid, and the best grid shape for comparison.
+
+    Attributes
+    ----------
+    metric : str
+        ``"force"`` (mean Fz at the final depth [N]) or ``"stress"`` (mean
+        Fz / area [Pa]).
+    gammas : tuple of float
+        Intrusion angles averaged over [rad].
+    control_depths : numpy.ndarray, shape (n_free,)
+        Best free control depths found [m].
+    value : float
+        Objective at ``control_depths`` [N or Pa].
+    area : float
+        Its contact area at the final depth [m^2].
+    grid_index : int
+        Best grid member (respecting the area budget), -1 if none fits.
+    grid_control_depths : numpy.ndarray
+        Its control depths [m].
+    grid_value, grid_area : float
+        Its objective [N or Pa] and contact area [m^2].
+    improvement : float
+        ``value / grid_value - 1`` (0 means no gain over the grid).
+    area_budget : float or None
+        [m^2].
+    evaluations : int
+        Objective evaluations by the optimiser (shapes).
+    message : str
+        SciPy's message.
+    """
+
+    metric: str
+    gammas: tuple
+    control_depths: np.ndarray
+    value: float
+    area: float
+    grid_index: int
+    grid_control_depths: np.ndarray
+    grid_value: float
+    grid_area: float
+    improvement: float
+    area_budget: float | None
+    evaluations: int
+    message: str
+
+    @property
+    def beats_grid(self):
+        """True when the optimum is better than the best grid shape (by > 1e-9)."""
+        return bool(self.improvement > 1e-9)
+
+
+def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, metric="force"):
+    """Objective and contact area for a batch of (continuous) control depths.
+
+    Parameters
+    ----------
+    family : FootpadFamily
+    law : Material or stress law
+    free_depths : array_like, shape (B, n_free)
+        [m], positive.
+    gammas : sequence of float
+        Intrusion angles [rad]; the objective is averaged over them.
+    max_depth : float
+        Final depth of the lowest point [m].
+    n_depths : int
+        Depth samples (shadowing on; only the final depth enters).
+    metric : {"force", "stress"}
+
+    Returns
+    -------
+    value : numpy.ndarray, shape (B,)
+        Mean Fz at the final depth [N] or mean Fz / area [Pa].
+    area : numpy.ndarray, shape (B,)
+        Contact area (bottom curve below the surface at the final depth) [m^2].
+    """
+    if metric not in METRICS:
+        raise ValueError(f"metric: expected one of {list(METRICS)}, got {metric!r}")
+    body = family.elements_from_depths(free_depths)
+    depths = np.linspace(0.0, float(max_depth), int(n_depths))
+    bottom = np.arange(body.count) < family.n_elements
+    values = []
+    area = None
+    for gamma in gammas:
+        force, heights = translation_force_curves(
+            body, law, direction_from_intrusion_angle(gamma), depths
+        )
+        if area is None:
+            area = np.sum(body.areas * ((heights < depths[-1]) & bottom), axis=1)
+        fz = force[:, -1, 1]
+        values.append(fz if metric == "force" else fz / area)
+    return np.mean(values, axis=0), area
+
+
+def optimize(
+    family,
+    law,
+    *,
+    gammas=(np.pi / 2,),
+    metric="force",
+    area_budget=None,
+    bounds=None,
+    max_depth=0.05,
+    n_depths=101,
+    seed=0,
+    maxiter=100,
+    popsize=15,
+    tol=1e-6,
+):
+    """Largest force or stress over continuous control depths.
+
+    Parameters
+    ----------
+    family : FootpadFamily
+        Sets the columns, pinned points, width and discretisation; its levels
+        give the default bounds and the grid compared against.
+    law : Material or stress law
+    gammas : sequence of float
+        Intrusion angles [rad] (the objective is their mean).
+    metric : {"force", "stress"}
+    area_budget : float, optional
+        Largest contact area allowed [m^2].
+    bounds : (float, float), optional
+        Range of every free depth [m]; default (min level, max level).
+    max_depth : float
+        Final depth [m].
+    n_depths : int
+        Depth samples.
+    seed : int
+        Seed of the optimiser (results are reproducible).
+    maxiter, popsize, tol
+        Passed to :func:`scipy.optimize.differential_evolution`.
+
+    Returns
+    -------
+    OptimizationResult
+
+    Examples
+    --------
+    >>> import terradyn as td
+    >>> family = td.design.default_family(columns=(0.02, 0.04), levels=(0.01, 0.02))
+    >>> best = optimize(family, td.materials.get("li2013-generic"), maxiter=5, popsize=5)
+    >>> best.value >= best.grid_value
+    True
+    """
+    if not isinstance(family, FootpadFamily):
+        raise TypeError(f"family: expected a FootpadFamily, got {type(family).__name__}")
+    if metric not in METRICS:
+        raise ValueError(f"metric: expected one of {list(METRICS)}, got {metric!r}")
+    gammas = tuple(float(g) for g in np.atleast_1d(np.asarray(gammas, dtype=float)))
+    if not gammas or any(not np.isfinite(g) or abs(g) > np.pi / 2 + 1e-12 for g in gammas):
+        raise ValueError(
+            f"gammas: expected intrusion angles in [-90, 90] deg, got "
+            f"{np.degrees(gammas).round(6).tolist()} deg"
+        )
+    max_depth = float(max_depth)
+    if not np.isfinite(max_depth) or max_depth <= 0:
+        raise ValueError(f"max_depth: expected a positive final depth [m], got {max_depth}")
+    if bounds is None:
+        bounds = (min(family.levels), max(family.levels))
+    low, high = (float(b) for b in bounds)
+    if not (0 < low < high):
+        raise ValueError(f"bounds: expected 0 < low < high [m], got {bounds}")
+    if area_budget is not None:
+        area_budget = float(area_budget)
+        if not np.isfinite(area_budget) or area_budget <= 0:
+            raise ValueError(f"area_budget: expected a positive area [m^2], got {area_budget}")
+    options = {"gammas": gammas, "max_depth": max_depth, "n_depths": n_depths, "metric": metric}
+
+    # the best grid member under the same objective (and budget)
+    grid_value, grid_area = [], []
+    for start in range(0, family.size, _GRID_BATCH):
+        depths = family.control_depths(np.arange(start, min(family.size, start + _GRID_BATCH)))
+        value, area = evaluate(family, law, depths, **options)
+        grid_value.append(value)
+        grid_area.append(area)
+    grid_value, grid_area = np.concatenate(grid_value), np.concatenate(grid_area)
+    feasible = np.isfinite(grid_value)
+    if area_budget is not None:
+        feasible &= grid_area <= area_budget
+    grid_index = int(np.argmax(np.where(feasible, grid_value, -np.inf))) if feasible.any() else -1
+
+    counter = {"evaluations": 0}
+
+    def objective(x):  # x: (n_free, S) or (n_free,)
+        population = np.atleast_2d(np.asarray(x).T)
+        counter["evaluations"] += len(population)
+        value, _ = evaluate(family, law, population, **options)
+        return -value if np.ndim(x) > 1 else -float(value[0])
+
+    constraints = ()
+    if area_budget is not None:
+
+        def contact_area(x):
+            population = np.atleast_2d(np.asarray(x).T)
+            _, area = evaluate(family, law, population, **options)
+            return area[None, :] if np.ndim(x) > 1 else area[:1]
+
+        constraints = (NonlinearConstraint(contact_area, -np.inf, area_budget),)
+    x0 = None
+    if grid_index >= 0:
+        x0 = np.clip(family.control_depths(grid_index), low, high)
+    solution = differential_evolution(
+        objective,
+        [(low, high)] * family.n_free,
+        seed=seed,
+        maxiter=int(maxiter),
+        popsize=int(popsize),
+        tol=tol,
+        polish=False,
+        vectorized=True,
+        updating="deferred",
+        constraints=constraints,
+        x0=x0,
+    )
+    best = np.asarray(solution.x, dtype=float)
+    value, area = evaluate(family, law, best[None, :], **options)
+    value, area = float(value[0]), float(area[0])
+    if grid_index >= 0:
+        reference = float(grid_value[grid_index])
+        improvement = value / reference - 1.0 if reference != 0 else float("nan")
+        grid_depths = family.control_depths(grid_index)
+        reference_area = float(grid_area[grid_index])
+    else:
+        reference, improvement = float("nan"), float("nan")
+        grid_depths, reference_area = np.full(family.n_free, np.nan), float("nan")
+    return OptimizationResult(
+        metric=metric,
+        gammas=gammas,
+        control_depths=best,
+        value=value,
+        area=area,
+        grid_index=grid_index,
+        grid_control_depths=grid_depths,
+        grid_value=reference,
+        grid_area=reference_area,
+        improvement=improvement,
+        area_budget=area_budget,
+        evaluations=counter["evaluations"],
+        message=str(solution.message),
+    )
