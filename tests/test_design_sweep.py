@@ -162,9 +162,7 @@ def test_table_contract_columns(small_result, small_family):
     names = small_result.table.column_names
     for name in ("shape", "gamma_deg", "fz_N", "fx_N", "area_m2", "stress_Pa"):
         assert name in names
-    assert [n for n in names if n.startswith("control_")] == [
-        f"control_{k}_cm" for k in (1, 2, 3)
-    ]
+    assert [n for n in names if n.startswith("control_")] == [f"control_{k}_cm" for k in (1, 2, 3)]
     table = small_result.table
     controls = np.stack([table.column(f"control_{k}_cm").to_numpy() for k in (1, 2, 3)], 1)
     shapes = small_result.table.column("shape").to_numpy()

@@ -73,8 +73,10 @@ def extremes(table, *, by="fz_N", k=5, gamma_deg=None):
     """
     if isinstance(k, bool) or int(k) != k or int(k) < 1:
         raise ValueError(f"k: expected a positive integer, got {k!r}")
-    rows = np.arange(len(column(table, "shape"))) if gamma_deg is None else gamma_rows(
-        table, gamma_deg
+    rows = (
+        np.arange(len(column(table, "shape")))
+        if gamma_deg is None
+        else gamma_rows(table, gamma_deg)
     )
     values = column(table, by)[rows]
     shapes = column(table, "shape")[rows]

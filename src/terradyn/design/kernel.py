@@ -42,6 +42,7 @@ from terradyn.laws.fourier import FourierLaw, parse_term
 
 __all__ = ["screened_translation", "translation_force_curves"]
 
+
 def screened_translation(centres, normals, lengths, direction, leading, *, two_sided=False):
     """Leading elements screened by another part of their body, for a
     translation along one ``direction`` (parallel rays).
@@ -75,6 +76,7 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
     half = tangents_of(normals) * (lengths[..., None] / 2)
     start = centres - half
     edge = 2 * half
+
     def along(vectors, axis):  # elementwise (not BLAS): the same bits whatever the batch
         return vectors[..., 0] * axis[0] + vectors[..., 1] * axis[1]
 
