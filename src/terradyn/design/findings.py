@@ -10,10 +10,10 @@ Shape classes, from the free control depths ``d_1 .. d_m`` (with the pinned
 ends at depth 0):
 
 * ``flat``: all free depths equal;
-* ``wedge``: a single deepest column, depths strictly increasing up to it and
-  strictly decreasing after it (a V with one sharp bottom);
-* ``bowl``: other single-valley profiles (non-decreasing then
-  non-increasing, not flat, not a wedge);
+* ``wedge``: a single valley (depths non-decreasing, then non-increasing)
+  whose deepest point is one column: a sharp bottom;
+* ``bowl``: a single valley whose deepest level spans two or more columns: a
+  flat bottom with sloped sides;
 * ``wavy``: anything else (at least one interior rise between two dips: a
   curvy profile).
 """
@@ -46,8 +46,8 @@ def classify_shapes(free_depths, *, tolerance=1e-12):
 
     Examples
     --------
-    >>> classify_shapes([[1, 1, 1], [1, 3, 2], [1, 3, 3], [3, 1, 3]]).tolist()
-    ['flat', 'wedge', 'bowl', 'wavy']
+    >>> classify_shapes([[1, 1, 1], [1, 3, 2], [1, 3, 3], [3, 1, 3], [1, 1, 2]]).tolist()
+    ['flat', 'wedge', 'bowl', 'wavy', 'wedge']
     """
     d = np.atleast_2d(np.asarray(free_depths, dtype=float))
     steps = np.diff(d, axis=1)
@@ -58,8 +58,8 @@ def classify_shapes(free_depths, *, tolerance=1e-12):
     first_fall = np.where(falling.any(axis=1), np.argmax(falling, axis=1), d.shape[1])
     after = np.arange(steps.shape[1])[None, :] >= first_fall[:, None]
     unimodal = ~np.any(rising & after, axis=1)
-    deepest = d == d.max(axis=1, keepdims=True)
-    strict = ~np.any(np.abs(steps) <= tolerance, axis=1) & (deepest.sum(axis=1) == 1)
+    deepest = np.abs(d - d.max(axis=1, keepdims=True)) <= tolerance
+    strict = deepest.sum(axis=1) == 1
     out = np.full(len(d), "wavy", dtype=object)
     out[unimodal] = "bowl"
     out[unimodal & strict] = "wedge"

@@ -255,8 +255,12 @@ def _piecewise_linear_sum(weights, heights, depths):
     first = np.searchsorted(ordered, heights, side="right")  # (B, n) in 0..k
     bins = (np.arange(batch)[:, None] * (k + 1) + first).ravel()
     sums = []
-    for values in (weights[..., 0], weights[..., 1], weights[..., 0] * heights,
-                   weights[..., 1] * heights):  # fmt: skip
+    for values in (
+        weights[..., 0],
+        weights[..., 1],
+        weights[..., 0] * heights,
+        weights[..., 1] * heights,
+    ):
         binned = np.bincount(bins, values.ravel(), minlength=batch * (k + 1))
         sums.append(np.cumsum(binned.reshape(batch, k + 1)[:, :k], axis=1))
     force = np.stack([ordered * sums[0] - sums[2], ordered * sums[1] - sums[3]], axis=-1)

@@ -63,6 +63,7 @@ __all__ = [
     "TABLE_NAME",
     "SweepResult",
     "SweepSpec",
+    "check_folder",
     "sweep",
     "sweep_chunk",
 ]
@@ -339,7 +340,25 @@ def _differences(old, new, prefix=""):
     return [] if old == new else [prefix.rstrip(".")]
 
 
-def _prepare_folder(directory, spec, chunk_size):
+def check_folder(spec, output, *, chunk_size=None):
+    """Check that ``output`` can take this sweep, writing nothing.
+
+    Returns
+    -------
+    int or None
+        The chunk size of the sweep already in the folder, or None for a new
+        (absent or empty) folder.
+
+    Raises
+    ------
+    ValueError
+        If the folder holds a different sweep, a different chunk size, or
+        anything that is not a sweep.
+    """
+    return _prepare_folder(Path(output), spec, chunk_size, write=False)
+
+
+def _prepare_folder(directory, spec, chunk_size, *, write=True):
     """Check or create the sweep folder; returns the chunk size to use."""
     directory = Path(directory)
     manifest_path = directory / MANIFEST_NAME
@@ -371,6 +390,8 @@ def _prepare_folder(directory, spec, chunk_size):
             f"output: folder {directory} is not empty and holds no sweep manifest; "
             "refusing to write into it"
         )
+    if not write:
+        return None
     chunk_size = DEFAULT_CHUNK_SIZE if chunk_size is None else int(chunk_size)
     manifest = {
         "format": _FORMAT,

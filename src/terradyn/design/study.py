@@ -1,0 +1,458 @@
+"""The footpad design study end to end: sweeps, findings, optimum, figures, summary.
+
+:func:`run_study` is what ``terradyn study`` runs.  On its defaults it sweeps
+the default family (7776 shapes, gamma = 20, 45, 90 deg, to 5 cm, shadowing
+on) with the SYNTHETIC demo powder law (``demo-powder``: invented
+coefficients, not cornstarch, not a measurement) and, for comparison, with
+glass beads (the Li 2013 generic law times 0.33 N/cm^3, Treers et al. 2021);
+checks the powder study's findings against the table; optimises the control
+depths past the grid; and writes into the output folder::
+
+    sweep.parquet, manifest.json, chunks/     the main sweep (a sweep folder)
+    comparison/sweep.parquet, ...             the comparison sweep
+    figures/*.png                             the study's figures
+    summary.md, report.html                   the summary (HTML self-contained)
+
+Re-running on the same folder reuses the finished sweep chunks; a folder
+holding a different sweep is refused before anything is written.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from terradyn.design.extremes import column, gamma_rows
+from terradyn.design.families import FootpadFamily, default_family
+from terradyn.design.findings import classify_shapes, study_findings
+from terradyn.design.optimize import optimize
+from terradyn.design.report import Block, angle_blocks, render_html, render_markdown
+from terradyn.design.sweep import DEFAULT_GAMMAS_DEG, SweepSpec, check_folder, sweep
+from terradyn.io.atomic import write_text_atomic
+from terradyn.material import Material
+
+__all__ = ["StudyResult", "resolve_material", "run_study"]
+
+DEFAULT_MATERIAL = "demo-powder"
+DEFAULT_COMPARISON = "glass-beads"
+#: the study's figure of one intrusion and its force curves used gamma = 70 deg
+CURVE_GAMMA_DEG = 70.0
+
+
+def resolve_material(material):
+    """A :class:`Material` from a preset name, a JSON file path, or itself."""
+    from terradyn import materials
+
+    if isinstance(material, Material):
+        return material
+    text = str(material)
+    if text in materials.names():
+        return materials.get(text)
+    path = Path(text)
+    if path.suffix == ".json" or path.exists():
+        return materials.load(path)
+    raise ValueError(
+        f"material: {text!r} is neither a preset {list(materials.names())} nor a material file"
+    )
+
+
+def describe_material(material):
+    """One honest line on a material: synthetic ones say so."""
+    synthetic = bool(dict(material.provenance).get("synthetic", False))
+    if synthetic:
+        return f"{material.name}: synthetic demo powder ({material.notes}); {material.citation}"
+    return f"{material.name}: {material.notes}; {material.citation}"
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    """Paths and results of :func:`run_study`."""
+
+    directory: Path
+    table_path: Path
+    comparison_path: Path
+    summary_path: Path
+    html_path: Path
+    figures: dict
+    findings: list
+    optimization: object
+    timings: dict = field(default_factory=dict)
+
+
+def _sample_shapes(table, family):
+    """Three shapes to draw: most stress, least force (lowest angle), most force
+    (highest angle); others fill in when these coincide."""
+    gammas = sorted(set(column(table, "gamma_deg").tolist()))
+    shapes, fz, stress = column(table, "shape"), column(table, "fz_N"), column(table, "stress_Pa")
+    low, high = gamma_rows(table, gammas[0]), gamma_rows(table, gammas[-1])
+    chosen = [
+        int(shapes[high[np.nanargmax(stress[high])]]),
+        int(shapes[low[np.nanargmin(fz[low])]]),
+        int(shapes[high[np.nanargmax(fz[high])]]),
+    ]
+    out = []
+    for index in [*chosen, family.size // 2, family.size // 3, 1]:
+        if index not in out:
+            out.append(index)
+    return out[:3]
+
+
+def run_study(
+    output="terradyn-study",
+    *,
+    material=DEFAULT_MATERIAL,
+    comparison=DEFAULT_COMPARISON,
+    family=None,
+    gammas_deg=DEFAULT_GAMMAS_DEG,
+    max_depth=0.05,
+    n_depths=101,
+    k=3,
+    workers=1,
+    scheduler=None,
+    run_optimizer=True,
+    progress=None,
+):
+    """Run the whole study and write its folder.
+
+    Parameters
+    ----------
+    output : str or Path
+        Study folder (created; a folder holding a different study is refused).
+    material, comparison : str, Path or Material
+        Main and comparison laws (preset name or material JSON file).
+    family : FootpadFamily, optional
+        Default: :func:`~terradyn.design.default_family`.
+    gammas_deg : sequence of float
+        Intrusion angles [deg] in [-90, 90].
+    max_depth : float
+        Final depth [m].
+    n_depths : int
+        Depth samples.
+    k : int
+        How many extremes to show at each end.
+    workers : int
+        Local processes for the sweeps.
+    scheduler : str or distributed.Client, optional
+        Dask scheduler for the sweeps.
+    run_optimizer : bool
+        Run the optimisation past the grid.
+    progress : callable, optional
+        ``progress(stage, done, total)``; stages are "sweep", "comparison".
+
+    Returns
+    -------
+    StudyResult
+    """
+    from terradyn.plotting import design as figures_module
+
+    clock = time.perf_counter()
+    timings = {}
+    family = default_family() if family is None else family
+    if not isinstance(family, FootpadFamily):
+        raise TypeError(f"family: expected a FootpadFamily, got {type(family).__name__}")
+    main_material, other_material = resolve_material(material), resolve_material(comparison)
+    gammas = np.radians(np.asarray(gammas_deg, dtype=float))
+    spec = SweepSpec(family, main_material, gammas=gammas, max_depth=max_depth, n_depths=n_depths)
+    other_spec = SweepSpec(
+        family, other_material, gammas=gammas, max_depth=max_depth, n_depths=n_depths
+    )
+    directory = Path(output)
+    comparison_dir = directory / "comparison"
+    check_folder(spec, directory)  # both checked before anything is written
+    check_folder(other_spec, comparison_dir)
+
+    def stage(name):
+        if progress is None:
+            return None
+        return lambda done, total: progress(name, done, total)
+
+    start = time.perf_counter()
+    main = sweep(
+        spec, output=directory, workers=workers, scheduler=scheduler, progress=stage("sweep")
+    )
+    other = sweep(
+        other_spec,
+        output=comparison_dir,
+        workers=workers,
+        scheduler=scheduler,
+        progress=stage("comparison"),
+    )
+    extreme_gammas = np.unique([gammas.min(), gammas.max()])
+    shadowless = sweep(
+        SweepSpec(
+            family,
+            main_material,
+            gammas=extreme_gammas,
+            max_depth=max_depth,
+            n_depths=n_depths,
+            shadowing=False,
+        )
+    )
+    timings["sweeps_s"] = time.perf_counter() - start
+    table, other_table = main.table, other.table
+
+    findings = study_findings(
+        table,
+        shadowless=shadowless.table,
+        comparison=other_table,
+        comparison_name=other_material.name,
+    )
+
+    best = None
+    if run_optimizer:
+        start = time.perf_counter()
+        budget = float(np.median(column(table, "area_m2")))
+        best = optimize(
+            family,
+            main_material,
+            gammas=tuple(gammas),
+            metric="force",
+            area_budget=budget,
+            max_depth=max_depth,
+            n_depths=n_depths,
+            seed=0,
+        )
+        timings["optimize_s"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    figure_dir = directory / "figures"
+    gammas_list = [float(g) for g in np.round(np.degrees(gammas), 9)]
+    samples = _sample_shapes(table, family)
+    sample_classes = classify_shapes(family.control_depths(samples))
+    labels = [f"shape {i} ({c})" for i, c in zip(samples, sample_classes, strict=True)]
+    curve_gamma = np.radians(CURVE_GAMMA_DEG)
+    curves = {}
+    from terradyn.geometry.elements import Elements
+    from terradyn.simulate import force_vs_depth
+
+    depths = spec.depths
+    for index, label in zip(samples, labels, strict=True):
+        batch = family.elements([index])
+        body = Elements(batch.centres[0], batch.normals[0], batch.lengths[0], batch.width)
+        history = force_vs_depth(body, main_material, gamma=curve_gamma, depths=depths)
+        curves[label] = (depths, history.force[:, 0], history.force[:, 1])
+    paths = {}
+
+    def save(name, figure):
+        paths[name] = figures_module.save_figure(figure, figure_dir / f"{name}.png")
+
+    save("sample_shapes", figures_module.plot_shapes(family, samples, labels=labels))
+    save(
+        "intrusion",
+        figures_module.plot_intrusion(family, samples[-1], gamma=curve_gamma, max_depth=max_depth),
+    )
+    save("force_depth", figures_module.plot_force_depth(curves, gamma=curve_gamma))
+    save(
+        "force_vs_area",
+        figures_module.plot_force_vs_area(table, family, gammas_deg=gammas_list, k=k),
+    )
+    save("stress_vs_area", figures_module.plot_stress_vs_area(table, gammas_deg=gammas_list, k=k))
+    save("gallery", figures_module.plot_gallery(table, family, gammas_deg=gammas_list, k=k))
+    save(
+        "materials",
+        figures_module.plot_material_comparison(
+            table,
+            other_table,
+            gammas_deg=gammas_list,
+            names=(main_material.name, other_material.name),
+        ),
+    )
+    timings["figures_s"] = time.perf_counter() - start
+
+    blocks = _blocks(
+        spec=spec,
+        other_spec=other_spec,
+        table=table,
+        other_table=other_table,
+        findings=findings,
+        best=best,
+        paths=paths,
+        k=k,
+        gammas_list=gammas_list,
+        main_result=main,
+        other_result=other,
+        timings=timings,
+        clock=clock,
+    )
+    summary_path = write_text_atomic(
+        directory / "summary.md", render_markdown(blocks, base=directory)
+    )
+    html_path = write_text_atomic(
+        directory / "report.html", render_html(blocks, title="terradyn footpad study")
+    )
+    timings["total_s"] = time.perf_counter() - clock
+    return StudyResult(
+        directory,
+        directory / "sweep.parquet",
+        comparison_dir / "sweep.parquet",
+        summary_path,
+        html_path,
+        paths,
+        findings,
+        best,
+        timings,
+    )
+
+
+def _blocks(
+    *,
+    spec,
+    other_spec,
+    table,
+    other_table,
+    findings,
+    best,
+    paths,
+    k,
+    gammas_list,
+    main_result,
+    other_result,
+    timings,
+    clock,
+):
+    family = spec.family
+    blocks = [Block("heading", "terradyn footpad design study", 1)]
+    blocks.append(
+        Block(
+            "text",
+            (
+                "Reduced-order RFT sweep of 2D footpad profiles in the manner of the powder RFT "
+                "study "
+                "(Kerimoglu, Marteau, Soto, Goldman; arXiv 2412.05801). Everything below is "
+                "computed "
+                "from the tables in this folder."
+            ),
+        )
+    )
+    blocks.append(Block("heading", "Setup", 2))
+    blocks.append(Block("text", f"Main law: {describe_material(spec.material)}."))
+    blocks.append(Block("text", f"Comparison law: {describe_material(other_spec.material)}."))
+    blocks.append(
+        Block(
+            "text",
+            (
+                f"Family: {family.size} shapes; grid {family.length * 100:g} cm long and "
+                f"{family.depth * 100:g} cm deep; free control columns at x = "
+                f"{', '.join(f'{x * 100:g}' for x in family.columns)} cm, each at one of the "
+                "depths "
+                f"{', '.join(f'{d * 100:g}' for d in family.levels)} cm; ends pinned to the top "
+                "edge; "
+                f"bottom curve by PCHIP; {family.n_elements} + {family.top_elements} elements per "
+                f"shape; out-of-plane width {family.width * 100:g} cm (forces are per footpad of "
+                f"that width)."
+            ),
+        )
+    )
+    blocks.append(
+        Block(
+            "text",
+            (
+                f"Intrusion: beta = 0 held, from first contact to {spec.max_depth * 100:g} cm "
+                f"({spec.n_depths} depth samples), gamma = "
+                f"{', '.join(f'{g:g}' for g in gammas_list)} "
+                f"deg, shadowing {'on' if spec.shadowing else 'off'}. Contact area: bottom-curve "
+                f"surface below the free surface at the final depth; stress = Fz / area."
+            ),
+        )
+    )
+    blocks.append(
+        Block(
+            "text",
+            (
+                f"Sweep chunks: {main_result.chunks_total} ({main_result.chunks_skipped} reused "
+                "from an "
+                f"earlier run); comparison {other_result.chunks_total} "
+                f"({other_result.chunks_skipped} reused). Shape classes: flat (all control depths "
+                f"equal), wedge (a single valley with one deepest column), bowl (a single valley "
+                f"whose deepest level spans several columns), wavy (anything else)."
+            ),
+        )
+    )
+    blocks.append(Block("heading", "Findings of the study, checked against our table", 2))
+    verdict = {True: "agrees", False: "differs", None: "not checked"}
+    blocks.append(
+        Block(
+            "table",
+            (
+                ["study", "our table", "verdict"],
+                [[f.study, f.ours, verdict[f.agrees]] for f in findings],
+            ),
+        )
+    )
+    blocks.append(Block("heading", f"Extremes per angle ({spec.material.name})", 2))
+    blocks += angle_blocks(table, gammas_deg=gammas_list, k=k)
+    blocks.append(Block("heading", f"Extremes per angle ({other_spec.material.name})", 2))
+    blocks += angle_blocks(
+        other_table, gammas_deg=gammas_list, k=1, title_suffix=f" ({other_spec.material.name})"
+    )
+    from scipy.stats import spearmanr
+
+    parts = []
+    for g in gammas_list:
+        a = column(table, "fz_N")[gamma_rows(table, g)]
+        b = column(other_table, "fz_N")[gamma_rows(other_table, g)]
+        parts.append(f"{g:g} deg: {float(spearmanr(a, b).statistic):+.2f}")
+    blocks.append(
+        Block(
+            "text",
+            (
+                f"Rank correlation (Spearman) of Fz over all shapes between {spec.material.name} "
+                "and "
+                f"{other_spec.material.name}: " + "; ".join(parts) + "."
+            ),
+        )
+    )
+    if best is not None:
+        blocks.append(Block("heading", "Optimisation past the grid", 2))
+        gain = "beats" if best.beats_grid else "does not beat"
+        blocks.append(
+            Block(
+                "text",
+                (
+                    f"Differential evolution (seed 0) over continuous control depths in "
+                    f"[{min(family.levels) * 100:g}, {max(family.levels) * 100:g}] cm, maximising "
+                    "the "
+                    f"mean Fz at {spec.max_depth * 100:g} cm over gamma = "
+                    f"{', '.join(f'{g:g}' for g in gammas_list)} deg with contact area <= "
+                    f"{best.area_budget * 1e4:.4g} cm^2 (the median of the grid). Best found: "
+                    "control "
+                    f"depths {', '.join(f'{d * 100:.3f}' for d in best.control_depths)} cm, mean "
+                    "Fz "
+                    f"{best.value:.4g} N, area {best.area * 1e4:.4g} cm^2. Best grid shape under "
+                    "the "
+                    f"same budget: {best.grid_index} (depths "
+                    f"{', '.join(f'{d * 100:g}' for d in best.grid_control_depths)} cm), "
+                    f"{best.grid_value:.4g} N. The optimum {gain} the grid "
+                    f"({best.improvement * 100:+.2f}%), after {best.evaluations} shape evaluations."
+                ),
+            )
+        )
+    blocks.append(Block("heading", "Figures", 2))
+    captions = {
+        "sample_shapes": "Sample shapes with their control points",
+        "intrusion": f"One intrusion drawn (gamma = {CURVE_GAMMA_DEG:g} deg, as in the study)",
+        "force_depth": f"Force against depth of the three sample shapes at {CURVE_GAMMA_DEG:g} deg",
+        "force_vs_area": "Fz at the final depth against contact area, extremes marked and drawn",
+        "stress_vs_area": "Stress against contact area",
+        "gallery": "Best and worst shapes by force and by stress",
+        "materials": "Fz of every shape under the two laws",
+    }
+    for name, path in paths.items():
+        blocks.append(Block("figure", (captions.get(name, name), path)))
+    blocks.append(Block("heading", "Run time", 2))
+    elapsed = time.perf_counter() - clock
+    blocks.append(
+        Block(
+            "text",
+            (
+                f"Sweeps {timings.get('sweeps_s', 0):.1f} s, optimisation "
+                f"{timings.get('optimize_s', 0):.1f} s, figures {timings.get('figures_s', 0):.1f} "
+                "s; "
+                f"{elapsed:.1f} s up to writing this page."
+            ),
+        )
+    )
+    return blocks
