@@ -232,7 +232,9 @@ def optimize(
         constraints = (NonlinearConstraint(contact_area, -np.inf, area_budget),)
     x0 = None
     if grid_index >= 0:
-        x0 = np.clip(family.control_depths(grid_index), low, high)
+        # inside the bounds after SciPy's rescaling too (rounding may push an end past 1)
+        unit = np.clip((family.control_depths(grid_index) - low) / (high - low), 1e-12, 1 - 1e-12)
+        x0 = low + unit * (high - low)
     solution = differential_evolution(
         objective,
         [(low, high)] * family.n_free,

@@ -1,0 +1,73 @@
+"""``terradyn study``: the footpad design study end to end, on built-in defaults."""
+
+from __future__ import annotations
+
+import sys
+
+from terradyn.cli.commands._design_options import add_strict_parser, positive_int, progress_bar
+
+
+def register(subparsers):
+    parser = add_strict_parser(
+        subparsers,
+        "study",
+        help="run the footpad design study (sweeps, findings, optimum, figures, summary)",
+        description=__doc__.splitlines()[0],
+    )
+    parser.add_argument(
+        "-o",
+        "--output",
+        default="terradyn-study",
+        metavar="DIR",
+        help="study folder (default ./terradyn-study)",
+    )
+    parser.add_argument(
+        "--material",
+        default="demo-powder",
+        help="main law (default demo-powder: SYNTHETIC, not cornstarch)",
+    )
+    parser.add_argument(
+        "--comparison", default="glass-beads", help="comparison law (default glass-beads)"
+    )
+    parser.add_argument("--workers", type=positive_int("--workers"), default=1)
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS")
+    parser.add_argument(
+        "--top",
+        type=positive_int("--top"),
+        default=3,
+        help="extremes shown at each end (default 3)",
+    )
+    parser.add_argument("--no-optimize", action="store_true", help="skip the optimisation")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bars")
+    parser.set_defaults(handler=run)
+
+
+def run(args):
+    from terradyn.design.study import run_study
+
+    bars = {}
+
+    def progress(stage, done, total):
+        if args.no_progress:
+            return
+        if stage not in bars:
+            bars[stage] = progress_bar(stage)
+        bars[stage](done, total)
+
+    print("terradyn study: running ...", file=sys.stderr)
+    result = run_study(
+        args.output,
+        material=args.material,
+        comparison=args.comparison,
+        k=args.top,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        run_optimizer=not args.no_optimize,
+        progress=progress,
+    )
+    print(f"wrote {result.table_path}, {result.summary_path}, {result.html_path}")
+    print(f"figures: {', '.join(str(p) for p in result.figures.values())}")
+    for finding in result.findings:
+        verdict = {True: "agrees", False: "differs", None: "not checked"}[finding.agrees]
+        print(f"[{verdict}] {finding.study} -- {finding.ours}")
+    print(f"total {result.timings['total_s']:.1f} s")

@@ -1,0 +1,105 @@
+"""``terradyn sweep``: every shape of a footpad family intruded at several angles.
+
+Writes a sweep folder (``manifest.json``, ``chunks/``, ``sweep.parquet``,
+optionally ``sweep.csv`` and ``curves.parquet``); running it again on the same
+folder resumes, skipping finished chunks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from terradyn.cli.commands._design_options import (
+    add_family_options,
+    add_intrusion_options,
+    add_strict_parser,
+    family_from_args,
+    positive_int,
+    progress_bar,
+)
+from terradyn.conventions import CM
+
+
+def register(subparsers):
+    parser = add_strict_parser(
+        subparsers,
+        "sweep",
+        help="sweep a footpad family (chunked, resumable, parallel)",
+        description=__doc__.splitlines()[0],
+    )
+    add_family_options(parser)
+    add_intrusion_options(parser)
+    parser.add_argument(
+        "-o",
+        "--output",
+        default="terradyn-sweep",
+        metavar="DIR",
+        help="sweep folder (default ./terradyn-sweep); resumes if it holds the same sweep",
+    )
+    parser.add_argument(
+        "--workers",
+        type=positive_int("--workers"),
+        default=1,
+        help="local worker processes (default 1)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="Dask distributed scheduler address, e.g. tcp://host:8786",
+    )
+    parser.add_argument(
+        "--chunk-size",
+        type=positive_int("--chunk-size"),
+        default=None,
+        help="shapes per chunk (default 1024, or the folder's when resuming)",
+    )
+    parser.add_argument("--no-shadowing", action="store_true", help="switch shadowing off")
+    parser.add_argument("--curves", action="store_true", help="also keep force-depth curves")
+    parser.add_argument("--csv", action="store_true", help="also write sweep.csv")
+    parser.add_argument(
+        "--top", type=positive_int("--top"), default=3, help="shapes to list per angle (default 3)"
+    )
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.set_defaults(handler=run)
+
+
+def run(args):
+    from terradyn.design import SweepSpec, extremes, sweep
+    from terradyn.design.study import resolve_material
+
+    family = family_from_args(args)
+    material = resolve_material(args.material)
+    spec = SweepSpec(
+        family,
+        material,
+        gammas=np.radians(args.gamma_deg),
+        max_depth=args.depth_cm * CM,
+        n_depths=args.depth_samples,
+        shadowing=not args.no_shadowing,
+        keep_curves=args.curves,
+    )
+    result = sweep(
+        spec,
+        output=args.output,
+        chunk_size=args.chunk_size,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        csv=args.csv,
+        progress=None if args.no_progress else progress_bar("sweep"),
+    )
+    table = result.table
+    print(
+        f"sweep: {family.size} shapes x {len(spec.gammas)} angles -> "
+        f"{result.directory / 'sweep.parquet'} ({table.num_rows} rows; chunks: "
+        f"{result.chunks_computed} computed, {result.chunks_skipped} reused)"
+    )
+    print(f"material: {material.name} ({material.notes})")
+    shapes, fz = table.column("shape").to_numpy(), table.column("fz_N").to_numpy()
+    stress = table.column("stress_Pa").to_numpy()
+    for gamma in spec.gammas_deg:
+        top, _ = extremes(table, by="fz_N", k=args.top, gamma_deg=gamma)
+        best_stress, _ = extremes(table, by="stress_Pa", k=args.top, gamma_deg=gamma)
+        forces = ", ".join(f"{int(shapes[r])} ({fz[r]:.4g} N)" for r in top)
+        stresses = ", ".join(f"{int(shapes[r])} ({stress[r] / 1e3:.4g} kPa)" for r in best_stress)
+        print(f"gamma {gamma:g} deg: most force {forces}; most stress {stresses}")
