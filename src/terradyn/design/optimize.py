@@ -173,7 +173,7 @@ def optimize(
     >>> import terradyn as td
     >>> family = td.design.default_family(columns=(0.02, 0.04), levels=(0.01, 0.02))
     >>> best = optimize(family, td.materials.get("li2013-generic"), maxiter=5, popsize=5)
-    >>> best.value >= best.grid_value
+    >>> best.value >= best.grid_value * (1 - 1e-9)   # seeded with the best grid shape
     True
     """
     if not isinstance(family, FootpadFamily):
