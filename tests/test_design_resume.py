@@ -1,0 +1,114 @@
+"""Sweep folders: resume, refusal of a different sweep, kill -9 and resume."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+
+import terradyn as td
+from terradyn.design import FootpadFamily, SweepSpec, sweep
+
+SRC = str(Path(__file__).resolve().parents[1] / "src")
+POWDER = td.materials.get("demo-powder")
+
+
+def _snapshot(folder):
+    return {
+        p: (p.stat().st_mtime_ns, p.read_bytes())
+        for p in sorted(Path(folder).rglob("*"))
+        if p.is_file()
+    }
+
+
+@pytest.fixture()
+def spec():
+    family = FootpadFamily(columns=(0.02, 0.03, 0.04), levels=(0.01, 0.02, 0.03))
+    return SweepSpec(family, POWDER, gammas=np.radians([20, 90]))
+
+
+def test_resume_recomputes_only_missing_chunks(spec, tmp_path):
+    folder = tmp_path / "run"
+    first = sweep(spec, output=folder, chunk_size=4)
+    assert first.chunks_total == 7 and first.chunks_computed == 7
+    for index in (2, 5):
+        (folder / "chunks" / f"chunk-{index:06d}.parquet").unlink()
+    (folder / "sweep.parquet").unlink()
+    stale = folder / "chunks" / ".chunk-000003.parquet.abc.tmp"
+    stale.write_bytes(b"half a file")
+    again = sweep(spec, output=folder)  # chunk size taken from the manifest
+    assert (again.chunks_computed, again.chunks_skipped) == (2, 5)
+    assert again.table.equals(first.table)
+    assert not stale.exists()
+    shapes = again.table.column("shape").to_numpy()
+    np.testing.assert_array_equal(shapes, np.repeat(np.arange(27), 2))  # none lost or doubled
+
+
+def test_a_folder_with_a_different_sweep_is_refused_and_untouched(spec, tmp_path):
+    folder = tmp_path / "run"
+    sweep(spec, output=folder, chunk_size=4)
+    before = _snapshot(folder)
+    other = SweepSpec(spec.family, td.materials.get("glass-beads"), gammas=spec.gammas)
+    with pytest.raises(ValueError, match="different sweep"):
+        sweep(other, output=folder)
+    deeper = SweepSpec(spec.family, POWDER, gammas=spec.gammas, max_depth=0.06)
+    with pytest.raises(ValueError, match="max_depth_m"):
+        sweep(deeper, output=folder)
+    with pytest.raises(ValueError, match="chunk_size"):
+        sweep(spec, output=folder, chunk_size=5)
+    assert _snapshot(folder) == before
+
+
+def test_a_non_empty_folder_without_manifest_is_refused(spec, tmp_path):
+    (tmp_path / "notes.txt").write_text("mine")
+    with pytest.raises(ValueError, match="not empty"):
+        sweep(spec, output=tmp_path)
+    assert [p.name for p in tmp_path.iterdir()] == ["notes.txt"]
+
+
+def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path):
+    folder = tmp_path / "killed"
+    command = [
+        sys.executable,
+        "-m",
+        "terradyn",
+        "sweep",
+        "-o",
+        str(folder),
+        "--levels-cm",
+        "0.5,1,1.5,2,3",
+        "--gamma-deg",
+        "20,45,90",
+        "--chunk-size",
+        "5",
+        "--no-progress",
+    ]  # 5^5 = 3125 shapes in 625 chunks
+    env = dict(os.environ, PYTHONPATH=SRC)
+    process = subprocess.Popen(
+        command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
+    chunks = folder / "chunks"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        if chunks.exists() and len(list(chunks.glob("chunk-*.parquet"))) >= 20:
+            break
+        time.sleep(0.005)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    finished = len(list(chunks.glob("chunk-*.parquet")))
+    assert 20 <= finished < 625, f"the sweep was not killed midway ({finished} chunks)"
+    assert not (folder / "sweep.parquet").exists()
+
+    family = FootpadFamily(levels=(0.005, 0.01, 0.015, 0.02, 0.03))
+    spec = SweepSpec(family, POWDER, gammas=np.radians([20, 45, 90]))
+    resumed = sweep(spec, output=folder)
+    assert resumed.chunks_skipped == finished  # chunk files appear whole (atomic writes)
+    assert resumed.chunks_computed + resumed.chunks_skipped == 625
+    uninterrupted = sweep(spec, chunk_size=1024)
+    assert resumed.table.equals(uninterrupted.table)
+    assert pq.read_table(folder / "sweep.parquet").equals(uninterrupted.table)
