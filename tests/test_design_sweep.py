@@ -214,3 +214,18 @@ def test_bad_runner_options(small_spec):
         sweep(small_spec, workers=2, scheduler="tcp://127.0.0.1:1")
     with pytest.raises(ValueError, match="chunk_size"):
         sweep(small_spec, chunk_size=0)
+
+
+def test_mirrored_shapes_feel_mirrored_forces_when_pushed_straight_down():
+    # reversing the control depths mirrors the outline about x = 3 cm: at gamma = 90 deg
+    # Fz is the same and Fx changes sign (RFT invariant, for a law with Li's mirror
+    # symmetry alpha_x(b, g) = -alpha_x(-b, pi - g): the generic law; the demo-powder
+    # preset's C[1,0] term breaks it, see docs/design.md)
+    family = FootpadFamily(levels=(0.005, 0.015, 0.03), columns=(0.015, 0.03, 0.045))
+    depths = family.control_depths(np.arange(family.size))
+    mirror = family.index_of(depths[:, ::-1])
+    spec = SweepSpec(family, GENERIC, gammas=[np.pi / 2])
+    table = sweep(spec).table
+    fz, fx = table.column("fz_N").to_numpy(), table.column("fx_N").to_numpy()
+    np.testing.assert_allclose(fz[mirror], fz, rtol=1e-12)
+    np.testing.assert_allclose(fx[mirror], -fx, atol=1e-12 * np.abs(fz).max())

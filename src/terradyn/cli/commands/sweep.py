@@ -86,9 +86,14 @@ def run(args):
         workers=args.workers,
         scheduler=args.scheduler,
         csv=args.csv,
+        load=False,  # read back only the columns listed below: bounded memory for huge sweeps
         progress=None if args.no_progress else progress_bar("sweep"),
     )
-    table = result.table
+    import pyarrow.parquet as pq
+
+    table = pq.read_table(
+        result.directory / "sweep.parquet", columns=["shape", "gamma_deg", "fz_N", "stress_Pa"]
+    )
     print(
         f"sweep: {family.size} shapes x {len(spec.gammas)} angles -> "
         f"{result.directory / 'sweep.parquet'} ({table.num_rows} rows; chunks: "
