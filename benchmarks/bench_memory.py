@@ -1,7 +1,7 @@
 """Constant memory for a sweep of about 10^6 shapes (chunking).
 
 Sweeps a family of 16^5 = 1,048,576 shapes (levels every 0.1875 cm from
-0.1875 to 3 cm) at one angle (gamma = 45 deg, 101 depths, 70 elements, shadowing
+0.1875 to 3 cm) at one angle (gamma = 45 deg, 101 depths, 65 elements, shadowing
 on) into a temporary folder, without loading the table, and prints the wall
 time, the peak resident memory of this process, and, for comparison, the peak
 after a 7776-shape sweep with the same settings.  Memory stays bounded by the

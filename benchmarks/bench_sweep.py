@@ -4,7 +4,7 @@ Runs, in one go:
 
 1. the batched sweep (``terradyn.design.sweep``) of the default family
    (7776 shapes x gamma = 20, 45, 90 deg, 101 depth samples from 0 to 5 cm,
-   70 elements per shape, shadowing on), in this process and with 2 local
+   65 elements per shape, shadowing on), in this process and with 2 local
    worker processes; the times include building the shapes and the table;
 2. a plain loop over the core API: ``td.force_vs_depth`` once per shape and
    angle.  The single-shape bodies are cut from the batch beforehand (not

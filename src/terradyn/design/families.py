@@ -18,7 +18,7 @@ The default family is our reading of the powder study (Kerimoglu et al.,
 "footpad family" in ``docs/design.md``): a grid 6 cm long and 3 cm deep,
 control columns every 1 cm, depth levels on the 0.25 cm grid; five free columns
 (x = 1..5 cm) with six levels each (0.5, 1.0, ..., 3.0 cm), the ends pinned to
-the top edge: ``6 ** 5 = 7776`` shapes.  Out-of-plane width 1 cm (the study's
+the top edge: ``6 ** 5 = 7776`` shapes, 64 + 1 elements each.  Out-of-plane width 1 cm (the study's
 forces are per 2D profile; ours are per 1 cm of width).
 
 The bottom curve is the shape-preserving piecewise-cubic Hermite interpolant
@@ -100,13 +100,15 @@ class FootpadFamily:
     n_elements : int
         Elements along the bottom curve (equal arc length).
     top_elements : int
-        Elements along the top edge (equal length).
+        Elements along the top edge (equal length).  One is enough: the edge
+        is straight, its elements share one height, and any split gives the
+        same forces.
 
     Examples
     --------
     >>> family = default_family()
     >>> family.size, family.n_free, family.element_count
-    (7776, 5, 70)
+    (7776, 5, 65)
     >>> family.control_depths_cm(7775).tolist()
     [3.0, 3.0, 3.0, 3.0, 3.0]
     >>> family.index_of([0.005, 0.005, 0.005, 0.005, 0.01])
@@ -120,7 +122,7 @@ class FootpadFamily:
     pinned: tuple = ()
     width: float = 1 * CM
     n_elements: int = 64
-    top_elements: int = 6
+    top_elements: int = 1
 
     def __post_init__(self):
         length = _positive(self.length, "length")
@@ -401,7 +403,7 @@ class FootpadFamily:
         --------
         >>> body = default_family().elements([0, 7775])
         >>> body.centres.shape
-        (2, 70, 2)
+        (2, 65, 2)
         """
         indices = np.atleast_1d(self._indices(indices)).ravel()
         return self.elements_from_depths(self.control_depths(indices))

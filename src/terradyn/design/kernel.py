@@ -40,7 +40,13 @@ from terradyn.forces import stress_per_depth
 from terradyn.geometry.elements import tangents_of
 from terradyn.laws.fourier import FourierLaw, parse_term
 
-__all__ = ["screened_translation", "translation_force_curves"]
+__all__ = [
+    "Submersion",
+    "screened_translation",
+    "submersion_of",
+    "translation_force_curves",
+    "translation_stress_per_depth",
+]
 
 
 def screened_translation(centres, normals, lengths, direction, leading, *, two_sided=False):
@@ -73,20 +79,11 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
     batch, n = lengths.shape
     d = np.asarray(direction, dtype=float)
     p = np.array([-d[1], d[0]])
-    half = tangents_of(normals) * (lengths[..., None] / 2)
-    start = centres - half
-    edge = 2 * half
 
     def along(vectors, axis):  # elementwise (not BLAS): the same bits whatever the batch
         return vectors[..., 0] * axis[0] + vectors[..., 1] * axis[1]
 
-    u_centre, w_centre = along(centres, d), along(centres, p)  # (B, n)
-    u_start, w_start = along(start, d), along(start, p)
-    u_edge, w_edge = along(edge, d), along(edge, p)
     valid = lengths > 0
-    crossable = valid & (w_edge != 0)
-    with np.errstate(divide="ignore"):
-        inverse = np.where(crossable, 1.0 / np.where(crossable, w_edge, 1.0), 0.0)
     eps_t = 1e-9 * np.max(lengths, axis=-1) * n  # (B,)
     eps_s = 1e-9
     out = np.zeros((batch, n), dtype=bool)
@@ -94,23 +91,29 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
     # again, i.e. on an element with n . d <= 0 (a crossing of an exiting element,
     # or a vertex of one, comes after or with such an entry); two-sided bodies:
     # every element can stop a ray
-    targets_mask = crossable if two_sided else crossable & ~leading
-    o_row, o_col = np.nonzero(leading)  # rays, row-major
-    t_row, t_col = np.nonzero(targets_mask)  # obstacles
+    o_row, o_col = np.nonzero(leading & valid)  # rays, row-major
+    t_row, t_col = np.nonzero(valid if two_sided else valid & ~leading)  # obstacles
     if o_row.size == 0 or t_row.size == 0:
         return out
-    w_o = w_centre[o_row, o_col]
-    threshold = u_centre[o_row, o_col] + eps_t[o_row]  # t > eps_t <=> u_hit > u_o + eps_t
-    w_s, w_e = w_start[t_row, t_col], w_edge[t_row, t_col]
-    u_s, u_e, inv = u_start[t_row, t_col], u_edge[t_row, t_col], inverse[t_row, t_col]
+    centre_o = centres[o_row, o_col]
+    w_o, u_o = along(centre_o, p), along(centre_o, d)
+    half = tangents_of(np.asarray(normals)[t_row, t_col]) * (lengths[t_row, t_col][:, None] / 2)
+    start = centres[t_row, t_col] - half
+    edge = 2 * half
+    w_e = along(edge, p)
+    crossable = w_e != 0  # a segment parallel to the rays is never crossed
+    t_row, t_col, start, edge, w_e = (a[crossable] for a in (t_row, t_col, start, edge, w_e))
+    if t_row.size == 0:
+        return out
+    w_s, u_s, u_e = along(start, p), along(start, d), along(edge, d)
+    inv = 1.0 / w_e
+    threshold = u_o + eps_t[o_row]  # t > eps_t <=> u_hit > u_o + eps_t
     # candidate pairs by interval stabbing: the rays whose w lies in (a slightly widened)
     # w-range of each obstacle; rows are kept apart by an offset per row
-    scale = float(np.max(np.abs(w_centre[lengths > 0]), initial=0.0)) + float(
-        np.max(np.abs(w_edge), initial=0.0)
-    )
+    scale = float(np.max(np.abs(w_o)) + np.max(np.abs(w_s)) + np.max(np.abs(w_e)))
     stride = 4.0 * scale + 1.0
     key = w_o + o_row * stride
-    order = np.argsort(key, kind="stable")
+    order = np.argsort(key)
     key = key[order]
     pad = 4e-9 * np.abs(w_e) + 1e-12 + 8 * np.spacing(stride * batch)
     low = np.minimum(w_s, w_s + w_e) - pad + t_row * stride
@@ -131,10 +134,10 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
         hit &= o_col[ray] != t_col[obstacle]
     found = ray[hit]
     out[o_row[found], o_col[found]] = True
-    return out & leading
+    return out
 
 
-def translation_force_curves(body, law, direction, depths, *, shadowing=True):
+def translation_force_curves(body, law, direction, depths, *, shadowing=True, submersion=None):
     """Net force on every body of a batch at every depth of a translation.
 
     Parameters
@@ -149,6 +152,9 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True):
         Depths of each body's lowest point below the free surface [m].
     shadowing : bool
         Screen leading elements with another part of the body in front.
+    submersion : Submersion, optional
+        :func:`submersion` of this body and these depths, to reuse across
+        directions of motion.
 
     Returns
     -------
@@ -169,8 +175,9 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True):
         )
         active = active * ~shaded
     weights = per_depth * active[..., None]  # (B, n, 2)
-    heights = body.centres[..., 1] - body.lowest_height()[..., None]  # (B, n)
-    return _piecewise_linear_sum(weights, heights, depths), heights
+    if submersion is None:
+        submersion = submersion_of(body, depths)
+    return submersion.force(weights), submersion.heights
 
 
 def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
@@ -238,32 +245,60 @@ def _fourier_at_one_gamma(law, beta, gamma):
     return alpha_x, alpha_z
 
 
-def _piecewise_linear_sum(weights, heights, depths):
-    """``sum_n weights[b, n] * max(0, depths[k] - heights[b, n])`` -> (B, k, 2).
+class Submersion:
+    """When each element of a batch goes under, for a set of depths.
 
-    Element ``n`` is submerged from the first depth index ``j_n`` with
-    ``depths[j] > heights[n]`` on (one ``searchsorted`` on the sorted depths);
-    the sums of ``w`` and ``w h`` over submerged elements are then cumulative
-    sums over depth of per-depth bins (``bincount``), and
-    ``F_k = depths[k] W_k - H_k``.  Exact in its decisions, ``O(B (n + k))``,
-    and each row independent of the others.
+    ``F_k = sum_n w_n max(0, depths[k] - h_n)`` is piecewise linear in the
+    depth: element ``n`` is submerged from the first depth index ``j_n`` with
+    ``depths[j] > h_n`` on (one ``searchsorted`` on the sorted depths).  The
+    sums of ``w`` and ``w h`` over the submerged elements are then cumulative
+    sums over depth of per-depth bins (one ``bincount``), and
+    ``F_k = depths[k] W_k - H_k``: exact in its decisions, ``O(B (n + k))``,
+    each row independent of the others.  The heights depend only on the body,
+    so one :class:`Submersion` serves every direction of motion.
+
+    Parameters
+    ----------
+    heights : numpy.ndarray, shape (B, n)
+        Element heights above each body's lowest point [m].
+    depths : numpy.ndarray, shape (k,)
+        Depths of the lowest point [m].
     """
-    batch = heights.shape[0]
-    order = np.argsort(depths, kind="stable")
-    ordered = depths[order]
-    k = len(depths)
-    first = np.searchsorted(ordered, heights, side="right")  # (B, n) in 0..k
-    bins = (np.arange(batch)[:, None] * (k + 1) + first).ravel()
-    sums = []
-    for values in (
-        weights[..., 0],
-        weights[..., 1],
-        weights[..., 0] * heights,
-        weights[..., 1] * heights,
-    ):
-        binned = np.bincount(bins, values.ravel(), minlength=batch * (k + 1))
-        sums.append(np.cumsum(binned.reshape(batch, k + 1)[:, :k], axis=1))
-    force = np.stack([ordered * sums[0] - sums[2], ordered * sums[1] - sums[3]], axis=-1)
-    result = np.empty_like(force)
-    result[:, order] = force
-    return result
+
+    def __init__(self, heights, depths):
+        self.heights = np.asarray(heights, dtype=float)
+        depths = np.asarray(depths, dtype=float)
+        batch = self.heights.shape[0]
+        self._order = np.argsort(depths, kind="stable")
+        self._sorted = depths[self._order]
+        self._is_sorted = bool(np.all(self._order == np.arange(len(depths))))
+        k = len(depths)
+        first = np.searchsorted(self._sorted, self.heights, side="right")  # (B, n) in 0..k
+        bins = (np.arange(batch)[:, None] * (k + 1) + first).ravel()
+        size = batch * (k + 1)
+        self._bins = np.concatenate([bins + q * size for q in range(4)])  # Wx, Wz, Hx, Hz
+        self._shape = (batch, k + 1)
+
+    def force(self, weights):
+        """``sum_n weights[b, n] * max(0, depths[k] - heights[b, n])`` -> (B, k, 2)."""
+        batch, width = self._shape
+        size = batch * width
+        values = np.concatenate(
+            [weights[..., 0].ravel(), weights[..., 1].ravel(),
+             (weights[..., 0] * self.heights).ravel(), (weights[..., 1] * self.heights).ravel()]
+        )  # fmt: skip
+        sums = np.bincount(self._bins, values, minlength=4 * size).reshape(4, batch, width)
+        sums = np.cumsum(sums[:, :, :-1], axis=2)
+        depth = self._sorted
+        force = np.stack([depth * sums[0] - sums[2], depth * sums[1] - sums[3]], axis=-1)
+        if self._is_sorted:
+            return force
+        result = np.empty_like(force)
+        result[:, self._order] = force
+        return result
+
+
+def submersion_of(body, depths):
+    """:class:`Submersion` of a batched body (heights above its lowest point)."""
+    heights = body.centres[..., 1] - body.lowest_height()[..., None]
+    return Submersion(heights, depths)

@@ -20,7 +20,7 @@ import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution
 
 from terradyn.design.families import FootpadFamily
-from terradyn.design.kernel import translation_force_curves
+from terradyn.design.kernel import submersion_of, translation_force_curves
 from terradyn.kinematics import direction_from_intrusion_angle
 
 __all__ = ["METRICS", "OptimizationResult", "evaluate", "optimize"]
@@ -114,9 +114,10 @@ def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, 
     bottom = np.arange(body.count) < family.n_elements
     values = []
     area = None
+    submersion = submersion_of(body, depths)
     for gamma in gammas:
         force, heights = translation_force_curves(
-            body, law, direction_from_intrusion_angle(gamma), depths
+            body, law, direction_from_intrusion_angle(gamma), depths, submersion=submersion
         )
         if area is None:
             area = np.sum(body.areas * ((heights < depths[-1]) & bottom), axis=1)

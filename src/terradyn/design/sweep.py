@@ -51,7 +51,7 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 from terradyn.design.families import FootpadFamily, enclosed_area
-from terradyn.design.kernel import translation_force_curves
+from terradyn.design.kernel import submersion_of, translation_force_curves
 from terradyn.io.atomic import atomic_path, write_text_atomic
 from terradyn.io.material_json import material_to_dict
 from terradyn.kinematics import direction_from_intrusion_angle
@@ -245,12 +245,13 @@ def _compute(spec, start, stop):
     depths = spec.depths
     bottom = np.arange(body.count) < family.n_elements  # (n,)
     section = enclosed_area(body)
+    submersion = submersion_of(body, depths)  # the same for every angle
     per_gamma = []
     curves = []
     for gamma in spec.gammas:
         direction = direction_from_intrusion_angle(gamma)
         force, heights = translation_force_curves(
-            body, spec.law, direction, depths, shadowing=spec.shadowing
+            body, spec.law, direction, depths, shadowing=spec.shadowing, submersion=submersion
         )
         fx, fz = force[..., 0], force[..., 1]  # (B, k)
         submerged = (heights < depths[-1]) & bottom
