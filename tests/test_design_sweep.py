@@ -229,3 +229,14 @@ def test_mirrored_shapes_feel_mirrored_forces_when_pushed_straight_down():
     fz, fx = table.column("fz_N").to_numpy(), table.column("fx_N").to_numpy()
     np.testing.assert_allclose(fz[mirror], fz, rtol=1e-12)
     np.testing.assert_allclose(fx[mirror], -fx, atol=1e-12 * np.abs(fz).max())
+
+
+def test_splitting_the_top_edge_changes_nothing(small_family):
+    gammas = np.radians([20, 90, -45])  # -45: moving up, the top edge leads
+    one = sweep(SweepSpec(small_family, POWDER, gammas=gammas)).table
+    six = FootpadFamily(columns=small_family.columns, levels=small_family.levels, top_elements=6)
+    split = sweep(SweepSpec(six, POWDER, gammas=gammas)).table
+    for name in ("fz_N", "fx_N", "fz_peak_N", "work_J", "area_m2", "section_m2"):
+        np.testing.assert_allclose(
+            split.column(name).to_numpy(), one.column(name).to_numpy(), rtol=1e-12, atol=1e-15
+        )

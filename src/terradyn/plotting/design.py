@@ -157,7 +157,7 @@ def plot_force_vs_area(table, family, *, gammas_deg, k=3, force="fz_N", ylabel="
     plt = _pyplot()
     count = len(gammas_deg)
     fig = plt.figure(figsize=(4.2 * count, 6.2))
-    grid = fig.add_gridspec(3, count * k, height_ratios=[1, 4, 1], hspace=0.35)
+    grid = fig.add_gridspec(3, count * k, height_ratios=[1, 4, 1], hspace=0.5)
     area, values = column(table, "area_m2") * 1e4, column(table, force)
     shapes = column(table, "shape")
     for g_index, gamma_deg in enumerate(gammas_deg):
