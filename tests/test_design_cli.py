@@ -82,8 +82,20 @@ def test_sweep_into_a_folder_with_a_different_sweep(tmp_path, capsys):
 
 def test_optimize_command(tmp_path, capsys):
     result = tmp_path / "best.json"
-    code = main(["optimize", *SMALL, "--gamma-deg", "45", "--maxiter", "5", "--popsize", "5",
-                 "-o", str(result)])  # fmt: skip
+    code = main(
+        [
+            "optimize",
+            *SMALL,
+            "--gamma-deg",
+            "45",
+            "--maxiter",
+            "5",
+            "--popsize",
+            "5",
+            "-o",
+            str(result),
+        ]
+    )
     assert code == 0
     record = json.loads(result.read_text())
     assert record["value"] >= record["grid_value"] * (1 - 1e-9)
@@ -101,3 +113,33 @@ def test_study_command_refuses_a_foreign_folder(tmp_path, capsys):
     assert main(["study", "-o", str(tmp_path), "--no-progress"]) == 2
     assert "not empty" in capsys.readouterr().err
     assert [p.name for p in tmp_path.iterdir()] == ["mine.txt"]
+
+
+def test_sweep_command_on_a_dask_scheduler_equals_the_local_run(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    local, remote = tmp_path / "local", tmp_path / "dask"
+    assert main(["sweep", *SMALL, "-o", str(local), "--chunk-size", "7", "--no-progress"]) == 0
+    with distributed.LocalCluster(
+        n_workers=1, processes=False, threads_per_worker=1, dashboard_address=None
+    ) as cluster:
+        code = main(
+            [
+                "sweep",
+                *SMALL,
+                "-o",
+                str(remote),
+                "--chunk-size",
+                "7",
+                "--no-progress",
+                "--scheduler",
+                cluster.scheduler_address,
+            ]
+        )
+    assert code == 0
+    assert pq.read_table(remote / "sweep.parquet").equals(pq.read_table(local / "sweep.parquet"))
+    assert (
+        main(["sweep", *SMALL, "-o", str(tmp_path / "w"), "--workers", "2", "--no-progress"]) == 0
+    )
+    assert pq.read_table(tmp_path / "w" / "sweep.parquet").equals(
+        pq.read_table(local / "sweep.parquet")
+    )

@@ -23,11 +23,23 @@ def study(tmp_path_factory):
 def test_study_writes_its_folder(study):
     result, _ = study
     folder = result.directory
-    for name in ("sweep.parquet", "summary.md", "report.html", "manifest.json",
-                 "comparison/sweep.parquet"):  # fmt: skip
+    for name in (
+        "sweep.parquet",
+        "summary.md",
+        "report.html",
+        "manifest.json",
+        "comparison/sweep.parquet",
+    ):
         assert (folder / name).is_file(), name
-    for name in ("sample_shapes", "intrusion", "force_depth", "force_vs_area", "stress_vs_area",
-                 "gallery", "materials"):  # fmt: skip
+    for name in (
+        "sample_shapes",
+        "intrusion",
+        "force_depth",
+        "force_vs_area",
+        "stress_vs_area",
+        "gallery",
+        "materials",
+    ):
         assert (folder / "figures" / f"{name}.png").stat().st_size > 1000
     html = (folder / "report.html").read_text()
     assert html.count("data:image/png;base64,") == 7
