@@ -240,3 +240,19 @@ def test_splitting_the_top_edge_changes_nothing(small_family):
         np.testing.assert_allclose(
             split.column(name).to_numpy(), one.column(name).to_numpy(), rtol=1e-12, atol=1e-15
         )
+
+
+def test_angle_sum_fast_path_equals_the_law_itself(small_family):
+    # any law object with .alpha() goes through the core's stress_per_depth; a Fourier
+    # law goes through the angle-sum identities: both must give the same forces
+    class Opaque:
+        def alpha(self, attack_angle, intrusion_angle):
+            return POWDER.law.alpha(attack_angle, intrusion_angle)
+
+    body = small_family.elements(np.arange(small_family.size))
+    depths = np.linspace(0, 0.05, 11)
+    for gamma in np.radians([20, 45, 90, -90, 0, -30]):
+        direction = direction_from_intrusion_angle(gamma)
+        fast, _ = translation_force_curves(body, POWDER, direction, depths)
+        plain, _ = translation_force_curves(body, Opaque(), direction, depths)
+        np.testing.assert_allclose(fast, plain, rtol=1e-12, atol=1e-12)
