@@ -65,9 +65,7 @@ def gamma_list(text):
     values = _number_list(text, "--gamma-deg")
     bad = [v for v in values if abs(v) > 90]
     if bad:
-        raise argparse.ArgumentTypeError(
-            f"expected intrusion angles in [-90, 90] deg, got {bad}"
-        )
+        raise argparse.ArgumentTypeError(f"expected intrusion angles in [-90, 90] deg, got {bad}")
     return values
 
 
@@ -76,9 +74,7 @@ def positive_cm(name):
         try:
             value = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"expected a number [cm], got {text!r}"
-            ) from None
+            raise argparse.ArgumentTypeError(f"expected a number [cm], got {text!r}") from None
         if not np.isfinite(value) or value <= 0:
             raise argparse.ArgumentTypeError(f"expected a positive length [cm], got {text}")
         return value
@@ -190,7 +186,8 @@ def add_intrusion_options(parser, *, gammas="20,45,90"):
         "--gamma-deg",
         type=gamma_list,
         default=gamma_list(gammas),
-        help=f"intrusion angles [deg], comma-separated (default {gammas})",
+        help=f"intrusion angles [deg], comma-separated (default {gammas}); a list that "
+        "starts with a negative angle is written --gamma-deg=-30,45",
     )
     parser.add_argument(
         "--depth-cm",

@@ -22,7 +22,7 @@ def register(subparsers):
         subparsers,
         "optimize",
         help="optimise footpad control depths past the grid",
-        description=__doc__.splitlines()[0],
+        description=__doc__.splitlines()[0].split(": ", 1)[1],
     )
     add_family_options(parser)
     add_intrusion_options(parser, gammas="90")

@@ -12,7 +12,7 @@ def register(subparsers):
         subparsers,
         "study",
         help="run the footpad design study (sweeps, findings, optimum, figures, summary)",
-        description=__doc__.splitlines()[0],
+        description=__doc__.splitlines()[0].split(": ", 1)[1],
     )
     parser.add_argument(
         "-o",

@@ -25,7 +25,7 @@ def register(subparsers):
         subparsers,
         "sweep",
         help="sweep a footpad family (chunked, resumable, parallel)",
-        description=__doc__.splitlines()[0],
+        description=__doc__.splitlines()[0].split(": ", 1)[1],
     )
     add_family_options(parser)
     add_intrusion_options(parser)
