@@ -46,7 +46,7 @@ def test_study_writes_its_folder(study):
     assert not re.search(r"src=['\"](?!data:)", html)  # nothing outside the file
     summary = (folder / "summary.md").read_text()
     assert "synthetic demo powder" in summary
-    assert "cornstarch" not in summary.replace("not cornstarch", "")
+    assert "cornstarch" not in summary.lower() and "cornstarch" not in html.lower()
 
 
 def test_summary_extremes_are_the_table_extremes(study):

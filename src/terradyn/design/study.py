@@ -63,7 +63,10 @@ def describe_material(material):
     """One honest line on a material: synthetic ones say so."""
     synthetic = bool(dict(material.provenance).get("synthetic", False))
     if synthetic:
-        return f"{material.name}: synthetic demo powder ({material.notes}); {material.citation}"
+        return (
+            f"{material.name}: synthetic demo powder (invented coefficients that mimic the "
+            f"powder study's qualitative findings; not a measured medium); {material.citation}"
+        )
     return f"{material.name}: {material.notes}; {material.citation}"
 
 
