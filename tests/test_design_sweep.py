@@ -256,3 +256,21 @@ def test_angle_sum_fast_path_equals_the_law_itself(small_family):
         fast, _ = translation_force_curves(body, POWDER, direction, depths)
         plain, _ = translation_force_curves(body, Opaque(), direction, depths)
         np.testing.assert_allclose(fast, plain, rtol=1e-12, atol=1e-12)
+
+
+def test_core_translation_forces_batch_axis_equals_single_bodies(small_family):
+    # the core's batched path (checked for the brief): a (27, n, 2) batch at once
+    # equals 27 single-body calls, and equals the design kernel
+    from terradyn.simulate import translation_forces
+
+    body = small_family.elements(np.arange(small_family.size))
+    depths = np.linspace(0, 0.05, 11)
+    direction = direction_from_intrusion_angle(np.radians(20))
+    batched = translation_forces(body, POWDER, direction, depths, shadowing=True)
+    for i in range(small_family.size):
+        single = td.geometry.Elements(body.centres[i], body.normals[i], body.lengths[i], 0.01)
+        alone = td.force_vs_depth(single, POWDER, gamma=np.radians(20), depths=depths)
+        np.testing.assert_allclose(batched.force[i], alone.force, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(batched.area[i], alone.area, rtol=1e-12)
+    kernel, _ = translation_force_curves(body, POWDER, direction, depths)
+    np.testing.assert_allclose(kernel, batched.force, rtol=1e-12, atol=1e-12)
