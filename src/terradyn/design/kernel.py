@@ -35,7 +35,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from terradyn.conventions import intrusion_angles, is_leading, stress_direction_2d
+from terradyn.conventions import (
+    VERTICAL_TOLERANCE,
+    intrusion_angles,
+    is_leading,
+    stress_direction_2d,
+)
 from terradyn.forces import stress_per_depth
 from terradyn.geometry.elements import tangents_of
 from terradyn.laws.fourier import FourierLaw, parse_term
@@ -137,7 +142,9 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
     return out
 
 
-def translation_force_curves(body, law, direction, depths, *, shadowing=True, submersion=None):
+def translation_force_curves(
+    body, law, direction, depths, *, shadowing=True, submersion=None, angle_cache=None
+):
     """Net force on every body of a batch at every depth of a translation.
 
     Parameters
@@ -153,8 +160,11 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True, su
     shadowing : bool
         Screen leading elements with another part of the body in front.
     submersion : Submersion, optional
-        :func:`submersion` of this body and these depths, to reuse across
+        :func:`submersion_of` this body and these depths, to reuse across
         directions of motion.
+    angle_cache : dict, optional
+        Reuse of the angles across directions (see
+        :func:`translation_stress_per_depth`); one dict per body.
 
     Returns
     -------
@@ -166,7 +176,7 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True, su
     direction = np.asarray(direction, dtype=float)
     depths = np.asarray(depths, dtype=float)
     per_depth, leading = translation_stress_per_depth(
-        body.normals, direction, law, two_sided=body.two_sided
+        body.normals, direction, law, two_sided=body.two_sided, angle_cache=angle_cache
     )
     active = body.areas
     if shadowing:
@@ -180,7 +190,7 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True, su
     return submersion.force(weights), submersion.heights
 
 
-def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
+def translation_stress_per_depth(normals, direction, law, *, two_sided=False, angle_cache=None):
     """:func:`terradyn.forces.stress_per_depth` for one direction of motion.
 
     The angles and the leading test are the core's
@@ -193,6 +203,14 @@ def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
     functions per element instead of two per term.  Any other law is called
     as ``law.alpha(beta, gamma)``.
 
+    ``angle_cache`` (a dict, one per batch of normals) keeps ``beta``, the
+    sign of ``e`` and ``cos 2m beta``, ``sin 2m beta`` between calls: by the
+    rules of :mod:`terradyn.conventions` they depend on the direction of
+    motion only through the class "horizontal part along +x", "along -x" or
+    "vertical" (``e`` then comes from the normal), so one computation serves
+    every angle of a class.  The intrusion angle itself is taken from
+    :func:`~terradyn.conventions.intrusion_angles` for each direction.
+
     Returns
     -------
     per_depth : numpy.ndarray, shape (..., n, 2)
@@ -204,18 +222,28 @@ def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
     inner = getattr(law, "law", law)
     if not isinstance(inner, FourierLaw):
         return stress_per_depth(normals, velocities, law, two_sided=two_sided)
-    beta, gamma, sign = intrusion_angles(normals, velocities)
     leading = is_leading(normals, velocities, two_sided=two_sided)
-    common = gamma.flat[0] if gamma.size else 0.0
-    if gamma.size and not np.all(gamma == common):
-        alpha_x, alpha_z = inner.alpha(beta, gamma)
-    else:
-        alpha_x, alpha_z = _fourier_at_one_gamma(inner, beta, float(common))
-    per_depth = stress_direction_2d(alpha_x, alpha_z, sign)
-    return per_depth * leading[..., None], leading
+    if angle_cache is None:
+        beta, gamma, sign = intrusion_angles(normals, velocities)
+        common = gamma.flat[0] if gamma.size else 0.0
+        if gamma.size and not np.all(gamma == common):
+            alpha_x, alpha_z = inner.alpha(beta, gamma)
+        else:
+            alpha_x, alpha_z = _fourier_at_one_gamma(inner, beta, float(common))
+        return stress_direction_2d(alpha_x, alpha_z, sign) * leading[..., None], leading
+    d = np.asarray(direction, dtype=float)
+    vertical = abs(d[0]) <= VERTICAL_TOLERANCE * float(np.hypot(d[0], d[1]))
+    key = "vertical" if vertical else float(np.sign(d[0]))
+    if key not in angle_cache:
+        beta, _, sign = intrusion_angles(normals, velocities)
+        angle_cache[key] = (beta, sign, {})
+    beta, sign, trig = angle_cache[key]
+    gamma = float(intrusion_angles(normals.reshape(-1, 2)[:1], d[None, :])[1][0])
+    alpha_x, alpha_z = _fourier_at_one_gamma(inner, beta, gamma, trig=trig)
+    return stress_direction_2d(alpha_x, alpha_z, sign) * leading[..., None], leading
 
 
-def _fourier_at_one_gamma(law, beta, gamma):
+def _fourier_at_one_gamma(law, beta, gamma, *, trig=None):
     """``law.alpha(beta, gamma)`` for a scalar ``gamma`` by the angle-sum identities."""
     coefficients = {}  # |m| -> [cos-part z, sin-part z, cos-part x, sin-part x]
     for name, value in zip(law.terms, law.values, strict=True):
@@ -239,7 +267,12 @@ def _fourier_at_one_gamma(law, beta, gamma):
             alpha_z = alpha_z + cz
             alpha_x = alpha_x + cx
             continue
-        cos_m, sin_m = np.cos(2 * m * beta), np.sin(2 * m * beta)
+        if trig is not None and m in trig:
+            cos_m, sin_m = trig[m]
+        else:
+            cos_m, sin_m = np.cos(2 * m * beta), np.sin(2 * m * beta)
+            if trig is not None:
+                trig[m] = (cos_m, sin_m)
         alpha_z = alpha_z + cz * cos_m + sz * sin_m
         alpha_x = alpha_x + cx * cos_m + sx * sin_m
     return alpha_x, alpha_z

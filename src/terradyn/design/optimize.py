@@ -115,9 +115,15 @@ def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, 
     values = []
     area = None
     submersion = submersion_of(body, depths)
+    angles = {}
     for gamma in gammas:
         force, heights = translation_force_curves(
-            body, law, direction_from_intrusion_angle(gamma), depths, submersion=submersion
+            body,
+            law,
+            direction_from_intrusion_angle(gamma),
+            depths,
+            submersion=submersion,
+            angle_cache=angles,
         )
         if area is None:
             area = np.sum(body.areas * ((heights < depths[-1]) & bottom), axis=1)
