@@ -315,15 +315,19 @@ class Submersion:
     def force(self, weights):
         """``sum_n weights[b, n] * max(0, depths[k] - heights[b, n])`` -> (B, k, 2)."""
         batch, width = self._shape
-        size = batch * width
-        values = np.concatenate(
-            [weights[..., 0].ravel(), weights[..., 1].ravel(),
-             (weights[..., 0] * self.heights).ravel(), (weights[..., 1] * self.heights).ravel()]
-        )  # fmt: skip
-        sums = np.bincount(self._bins, values, minlength=4 * size).reshape(4, batch, width)
-        sums = np.cumsum(sums[:, :, :-1], axis=2)
+        count = self.heights.size
+        values = np.empty(4 * count)
+        wx, wz = weights[..., 0], weights[..., 1]
+        values[:count] = wx.ravel()
+        values[count : 2 * count] = wz.ravel()
+        np.multiply(wx, self.heights, out=values[2 * count : 3 * count].reshape(wx.shape))
+        np.multiply(wz, self.heights, out=values[3 * count :].reshape(wz.shape))
+        sums = np.bincount(self._bins, values, minlength=4 * batch * width)
+        sums = np.cumsum(sums.reshape(4, batch, width), axis=2)[:, :, :-1]
         depth = self._sorted
-        force = np.stack([depth * sums[0] - sums[2], depth * sums[1] - sums[3]], axis=-1)
+        force = np.empty((batch, width - 1, 2))
+        np.subtract(depth * sums[0], sums[2], out=force[..., 0])
+        np.subtract(depth * sums[1], sums[3], out=force[..., 1])
         if self._is_sorted:
             return force
         result = np.empty_like(force)
