@@ -83,8 +83,10 @@ def test_findings_follow_the_table_not_the_text(study):
     assert f"shape {wedge} (wedge)" in changed[0].ours
     # and the written summary says what the findings say
     summary = result.summary_path.read_text()
+    html = (result.directory / "report.html").read_text()
     for finding in result.findings:
-        assert finding.ours in summary
+        assert finding.ours.replace("|", "\\|") in summary  # pipes escaped in the table
+        assert finding.ours.replace("|", "&#x27;").split("&#x27;")[0] in html
 
 
 def test_second_run_reuses_the_sweeps(study):

@@ -100,7 +100,11 @@ def angle_blocks(table, *, gammas_deg, k=3, title_suffix=""):
 
 def _markdown_table(header, rows):
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+
+    def cell(value):  # a pipe inside a cell would end it
+        return str(value).replace("|", "\\|")
+
+    lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in rows]
     return "\n".join(lines)
 
 

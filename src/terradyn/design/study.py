@@ -205,19 +205,22 @@ def run_study(
     )
 
     best = None
-    if run_optimizer:
+    if run_optimizer:  # largest Fz at each angle, contact area at most the grid's median
         start = time.perf_counter()
         budget = float(np.median(column(table, "area_m2")))
-        best = optimize(
-            family,
-            main_material,
-            gammas=tuple(gammas),
-            metric="force",
-            area_budget=budget,
-            max_depth=max_depth,
-            n_depths=n_depths,
-            seed=0,
-        )
+        best = {}
+        for gamma, gamma_deg in zip(gammas, spec.gammas_deg, strict=True):
+            best[gamma_deg] = optimize(
+                family,
+                main_material,
+                gammas=(float(gamma),),
+                metric="force",
+                area_budget=budget,
+                max_depth=max_depth,
+                n_depths=n_depths,
+                seed=0,
+                maxiter=60,
+            )
         timings["optimize_s"] = time.perf_counter() - start
 
     start = time.perf_counter()
@@ -408,31 +411,47 @@ def _blocks(
             ),
         )
     )
-    if best is not None:
+    if best:
         blocks.append(Block("heading", "Optimisation past the grid", 2))
-        gain = "beats" if best.beats_grid else "does not beat"
+        budget = next(iter(best.values())).area_budget
         blocks.append(
             Block(
                 "text",
-                (
-                    f"Differential evolution (seed 0) over continuous control depths in "
-                    f"[{min(family.levels) * 100:g}, {max(family.levels) * 100:g}] cm, maximising "
-                    "the "
-                    f"mean Fz at {spec.max_depth * 100:g} cm over gamma = "
-                    f"{', '.join(f'{g:g}' for g in gammas_list)} deg with contact area <= "
-                    f"{best.area_budget * 1e4:.4g} cm^2 (the median of the grid). Best found: "
-                    "control "
-                    f"depths {', '.join(f'{d * 100:.3f}' for d in best.control_depths)} cm, mean "
-                    "Fz "
-                    f"{best.value:.4g} N, area {best.area * 1e4:.4g} cm^2. Best grid shape under "
-                    "the "
-                    f"same budget: {best.grid_index} (depths "
-                    f"{', '.join(f'{d * 100:g}' for d in best.grid_control_depths)} cm), "
-                    f"{best.grid_value:.4g} N. The optimum {gain} the grid "
-                    f"({best.improvement * 100:+.2f}%), after {best.evaluations} shape evaluations."
-                ),
+                f"Differential evolution (seed 0, vectorised, seeded with the best grid shape) "
+                f"over continuous control depths in [{min(family.levels) * 100:g}, "
+                f"{max(family.levels) * 100:g}] cm, maximising Fz at {spec.max_depth * 100:g} cm "
+                f"at each gamma with contact area <= {budget * 1e4:.4g} cm^2 (the median "
+                f"contact area of the grid).",
             )
         )
+        rows = []
+        for gamma_deg, result in best.items():
+            gain = result.improvement if abs(result.improvement) > 1e-9 else 0.0
+            rows.append(
+                [
+                    f"{gamma_deg:g}",
+                    ", ".join(f"{d * 100:.3f}" for d in result.control_depths),
+                    f"{result.value:.5g}",
+                    f"{result.area * 1e4:.4g}",
+                    f"{result.grid_index}",
+                    f"{result.grid_value:.5g}",
+                    f"{gain * 100:+.2f}%",
+                    "yes" if result.beats_grid else "no",
+                    f"{result.evaluations}",
+                ]
+            )
+        header = [
+            "gamma [deg]",
+            "best depths [cm]",
+            "Fz [N]",
+            "area [cm^2]",
+            "best grid shape",
+            "grid Fz [N]",
+            "gain",
+            "beats the grid",
+            "evaluations",
+        ]
+        blocks.append(Block("table", (header, rows)))
     blocks.append(Block("heading", "Figures", 2))
     captions = {
         "sample_shapes": "Sample shapes with their control points",
