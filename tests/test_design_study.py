@@ -1,6 +1,7 @@
 """The study: files written, HTML self-contained, every claim computed from the table."""
 
 import re
+from html import escape
 
 import numpy as np
 import pyarrow as pa
@@ -86,7 +87,7 @@ def test_findings_follow_the_table_not_the_text(study):
     html = (result.directory / "report.html").read_text()
     for finding in result.findings:
         assert finding.ours.replace("|", "\\|") in summary  # pipes escaped in the table
-        assert finding.ours.replace("|", "&#x27;").split("&#x27;")[0] in html
+        assert escape(finding.ours) in html
 
 
 def test_second_run_reuses_the_sweeps(study):
