@@ -2,7 +2,7 @@
 
 This is :func:`terradyn.simulate.translation_forces` specialised to what a
 design sweep needs (forces at every depth, nothing per element), and made
-faster in two places, both exact reformulations of the core:
+faster by exact reformulations of the core:
 
 * **Shadowing with parallel rays.**  Under translation every element moves
   along the same unit direction ``d``.  In the frame ``u = r . d``,
@@ -10,25 +10,32 @@ faster in two places, both exact reformulations of the core:
   segment ``j`` at the fraction ``s = (w_i - w_start_j) / w_edge_j`` of ``j``
   and at the distance ``t = u_start_j + s u_edge_j - u_i`` along the ray.
   These are the same ``s`` and ``t`` as the general ray test of
-  :func:`terradyn.shadowing.screened` (same tolerances: a hit needs
+  :func:`terradyn.shadowing.screened`, with the same tolerances: a hit needs
   ``-1e-9 <= s <= 1 + 1e-9``, ``t > 1e-9 * n * max(length)``, a non-zero
-  ``w_edge_j``, ``j != i`` and ``j`` not padding) with fewer operations per
-  pair; rays are cast only from leading elements (only they can be screened),
-  and, on closed bodies, tested only against elements that do not lead: a ray
-  that has left the body can only meet it again where it re-enters, on a face
-  with ``n . d <= 0`` (it meets an exiting face, or a vertex of one, only
-  after or together with such an entry), so the answer is the same.
-* **Force at every depth by sorting.**  ``F(D) = sum_n w_n max(0, D - h_n)``
-  is piecewise linear in the depth ``D``; with the heights ``h`` sorted, it is
-  ``D W(D) - H(D)`` where ``W`` and ``H`` are cumulative sums of ``w`` and
-  ``w h`` over the elements already submerged.  That costs
-  ``O(n log n + k)`` per body instead of ``O(n k)``.
+  ``w_edge_j``, ``j != i`` and ``j`` not padding.  Rays are cast only from
+  leading elements (only they can be screened).  On closed bodies they are
+  tested only against elements that do not lead: a ray that has left the body
+  can only meet it again where it re-enters, on a face with ``n . d <= 0``
+  (it meets an exiting face, or a vertex of one, only after or together with
+  such an entry), so the answer is the same.  Candidate pairs come from
+  interval stabbing in ``w`` (sorted keys and ``searchsorted``), so the exact
+  test runs on a few pairs per ray instead of all ``n^2``.
+* **Force at every depth by binning.**  ``F(D) = sum_n w_n max(0, D - h_n)``
+  is piecewise linear in the depth ``D``: ``D W(D) - H(D)``, where ``W`` and
+  ``H`` are cumulative sums over depth of ``w`` and ``w h`` binned by the
+  depth at which each element submerges (:class:`Submersion`).  That costs
+  ``O(n + k)`` per body instead of ``O(n k)``, and it is shared by every
+  direction of motion.
+* **The law at one intrusion angle.**  A Fourier law is evaluated by the
+  angle-sum identities, with ``beta`` and its sines shared between angles
+  (:func:`translation_stress_per_depth`).
 
-The angles, the leading test and the law come from the core
-(:func:`terradyn.forces.stress_per_depth`), so the conventions stay in one
-place.  ``tests/test_design_sweep.py`` checks the kernel against per-shape
-calls of :func:`terradyn.force_vs_depth`.  Like the core, the kernel trusts
-its inputs.
+The angles, the leading test and the stress direction come from
+:mod:`terradyn.conventions`, so the conventions stay in one place.
+``tests/test_design_sweep.py`` checks the kernel against per-shape calls of
+:func:`terradyn.force_vs_depth` and against the core's batched
+:func:`~terradyn.simulate.translation_forces`.  Like the core, the kernel
+trusts its inputs.
 """
 
 from __future__ import annotations
