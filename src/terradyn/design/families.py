@@ -98,7 +98,7 @@ class FootpadFamily:
     width : float
         Out-of-plane width [m].
     n_elements : int
-        Elements along the bottom curve (equal arc length).
+        Elements along the bottom curve (chords of nearly equal arc length).
     top_elements : int
         Elements along the top edge (equal length).  One is enough: the edge
         is straight, its elements share one height, and any split gives the
@@ -326,8 +326,9 @@ class FootpadFamily:
     def bottom_vertices(self, free_depths):
         """Vertices of the bottom curve, ``(B, n_elements + 1, 2)`` [m].
 
-        Equal arc length along the PCHIP curve ``z(x)`` (all shapes at once):
-        the curve is sampled densely, its cumulative arc length found, and the
+        Nearly equal arc length along the PCHIP curve ``z(x)`` (all shapes at
+        once): the curve is sampled densely (4 samples per element, uniform in
+        x), the arc length of that polyline accumulated, and the
         x of each equal-arc target interpolated; z is then the exact spline
         value at that x.
         """
