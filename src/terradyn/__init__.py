@@ -10,7 +10,16 @@ Quick start
 47.5
 """
 
-from terradyn import conventions, experiments, fitting, geometry, kinematics, laws, materials
+from terradyn import (
+    conventions,
+    design,
+    experiments,
+    fitting,
+    geometry,
+    kinematics,
+    laws,
+    materials,
+)
 from terradyn.forces import element_stresses, resultants
 from terradyn.material import Material
 from terradyn.simulate import ForceHistory, force_vs_depth, simulate
@@ -22,6 +31,7 @@ __all__ = [
     "Material",
     "__version__",
     "conventions",
+    "design",
     "element_stresses",
     "experiments",
     "fitting",

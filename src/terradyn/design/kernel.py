@@ -1,0 +1,348 @@
+"""The sweep kernel: forces on a batch of bodies translated along one direction.
+
+This is :func:`terradyn.simulate.translation_forces` specialised to what a
+design sweep needs (forces at every depth, nothing per element), and made
+faster by exact reformulations of the core:
+
+* **Shadowing with parallel rays.**  Under translation every element moves
+  along the same unit direction ``d``.  In the frame ``u = r . d``,
+  ``w = r . p`` with ``p = (-d_z, d_x)``, the ray of element ``i`` meets
+  segment ``j`` at the fraction ``s = (w_i - w_start_j) / w_edge_j`` of ``j``
+  and at the distance ``t = u_start_j + s u_edge_j - u_i`` along the ray.
+  These are the same ``s`` and ``t`` as the general ray test of
+  :func:`terradyn.shadowing.screened`, with the same tolerances: a hit needs
+  ``-1e-9 <= s <= 1 + 1e-9``, ``t > 1e-9 * n * max(length)``, a non-zero
+  ``w_edge_j``, ``j != i`` and ``j`` not padding.  Rays are cast only from
+  leading elements (only they can be screened).  On closed bodies they are
+  tested only against elements that do not lead: a ray that has left the body
+  can only meet it again where it re-enters, on a face with ``n . d <= 0``
+  (it meets an exiting face, or a vertex of one, only after or together with
+  such an entry), so the answer is the same.  Candidate pairs come from
+  interval stabbing in ``w`` (sorted keys and ``searchsorted``), so the exact
+  test runs on a few pairs per ray instead of all ``n^2``.
+* **Force at every depth by binning.**  ``F(D) = sum_n w_n max(0, D - h_n)``
+  is piecewise linear in the depth ``D``: ``D W(D) - H(D)``, where ``W`` and
+  ``H`` are cumulative sums over depth of ``w`` and ``w h`` binned by the
+  depth at which each element submerges (:class:`Submersion`).  That costs
+  ``O(n + k)`` per body instead of ``O(n k)``, and it is shared by every
+  direction of motion.
+* **The law at one intrusion angle.**  A Fourier law is evaluated by the
+  angle-sum identities, with ``beta`` and its sines shared between angles
+  (:func:`translation_stress_per_depth`).
+
+The angles, the leading test and the stress direction come from
+:mod:`terradyn.conventions`, so the conventions stay in one place.
+``tests/test_design_sweep.py`` checks the kernel against per-shape calls of
+:func:`terradyn.force_vs_depth` and against the core's batched
+:func:`~terradyn.simulate.translation_forces`.  Like the core, the kernel
+trusts its inputs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from terradyn.conventions import (
+    VERTICAL_TOLERANCE,
+    intrusion_angles,
+    is_leading,
+    stress_direction_2d,
+)
+from terradyn.forces import stress_per_depth
+from terradyn.geometry.elements import tangents_of
+from terradyn.laws.fourier import FourierLaw, parse_term
+
+__all__ = [
+    "Submersion",
+    "screened_translation",
+    "submersion_of",
+    "translation_force_curves",
+    "translation_stress_per_depth",
+]
+
+
+def screened_translation(centres, normals, lengths, direction, leading, *, two_sided=False):
+    """Leading elements screened by another part of their body, for a
+    translation along one ``direction`` (parallel rays).
+
+    Parameters
+    ----------
+    centres : numpy.ndarray, shape (B, n, 2)
+        Element centres [m].
+    normals : numpy.ndarray, shape (B, n, 2)
+        Unit normals [-].
+    lengths : numpy.ndarray, shape (B, n)
+        Element lengths [m]; 0 marks padding.
+    direction : numpy.ndarray, shape (2,)
+        Unit direction of motion.
+    leading : numpy.ndarray of bool, shape (B, n)
+        Elements that lead; only these cast rays.
+    two_sided : bool
+        Thin open profiles; for closed bodies (False) only elements that do
+        not lead are tested as obstacles (see the module docstring).
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (B, n)
+        Same result as ``terradyn.shadowing.screened(...) & leading``.
+    """
+    centres = np.asarray(centres, dtype=float)
+    lengths = np.asarray(lengths, dtype=float)
+    batch, n = lengths.shape
+    d = np.asarray(direction, dtype=float)
+    p = np.array([-d[1], d[0]])
+
+    def along(vectors, axis):  # elementwise (not BLAS): the same bits whatever the batch
+        return vectors[..., 0] * axis[0] + vectors[..., 1] * axis[1]
+
+    valid = lengths > 0
+    eps_t = 1e-9 * np.max(lengths, axis=-1) * n  # (B,)
+    eps_s = 1e-9
+    out = np.zeros((batch, n), dtype=bool)
+    # a ray that leaves a closed body can only be stopped where it enters the body
+    # again, i.e. on an element with n . d <= 0 (a crossing of an exiting element,
+    # or a vertex of one, comes after or with such an entry); two-sided bodies:
+    # every element can stop a ray
+    o_row, o_col = np.nonzero(leading & valid)  # rays, row-major
+    t_row, t_col = np.nonzero(valid if two_sided else valid & ~leading)  # obstacles
+    if o_row.size == 0 or t_row.size == 0:
+        return out
+    centre_o = centres[o_row, o_col]
+    w_o, u_o = along(centre_o, p), along(centre_o, d)
+    half = tangents_of(np.asarray(normals)[t_row, t_col]) * (lengths[t_row, t_col][:, None] / 2)
+    start = centres[t_row, t_col] - half
+    edge = 2 * half
+    w_e = along(edge, p)
+    crossable = w_e != 0  # a segment parallel to the rays is never crossed
+    t_row, t_col, start, edge, w_e = (a[crossable] for a in (t_row, t_col, start, edge, w_e))
+    if t_row.size == 0:
+        return out
+    w_s, u_s, u_e = along(start, p), along(start, d), along(edge, d)
+    inv = 1.0 / w_e
+    threshold = u_o + eps_t[o_row]  # t > eps_t <=> u_hit > u_o + eps_t
+    # candidate pairs by interval stabbing: the rays whose w lies in (a slightly widened)
+    # w-range of each obstacle; rows are kept apart by an offset per row
+    scale = float(np.max(np.abs(w_o)) + np.max(np.abs(w_s)) + np.max(np.abs(w_e)))
+    stride = 4.0 * scale + 1.0
+    key = w_o + o_row * stride
+    order = np.argsort(key)
+    key = key[order]
+    pad = 4e-9 * np.abs(w_e) + 1e-12 + 8 * np.spacing(stride * batch)
+    low = np.minimum(w_s, w_s + w_e) - pad + t_row * stride
+    high = np.maximum(w_s, w_s + w_e) + pad + t_row * stride
+    first = np.searchsorted(key, low, side="left")
+    count = np.searchsorted(key, high, side="right") - first
+    pairs = int(count.sum())
+    if pairs == 0:
+        return out
+    obstacle = np.repeat(np.arange(t_row.size), count)
+    position = first[obstacle] + np.arange(pairs) - np.repeat(np.cumsum(count) - count, count)
+    ray = order[position]
+    # the exact test of the general ray cast, on the candidate pairs only
+    s = (w_o[ray] - w_s[obstacle]) * inv[obstacle]
+    hit = (s >= -eps_s) & (s <= 1 + eps_s)
+    hit &= (u_s[obstacle] + s * u_e[obstacle]) > threshold[ray]
+    if two_sided:
+        hit &= o_col[ray] != t_col[obstacle]
+    found = ray[hit]
+    out[o_row[found], o_col[found]] = True
+    return out
+
+
+def translation_force_curves(
+    body, law, direction, depths, *, shadowing=True, submersion=None, angle_cache=None
+):
+    """Net force on every body of a batch at every depth of a translation.
+
+    Parameters
+    ----------
+    body : Elements
+        Batch of shape ``(B,)``: centres ``(B, n, 2)``; closed or two-sided.
+    law : stress law
+        ``alpha(beta, gamma) -> (alpha_x, alpha_z)`` [N/m^3].
+    direction : numpy.ndarray, shape (2,)
+        Unit direction of motion.
+    depths : numpy.ndarray, shape (k,)
+        Depths of each body's lowest point below the free surface [m].
+    shadowing : bool
+        Screen leading elements with another part of the body in front.
+    submersion : Submersion, optional
+        :func:`submersion_of` this body and these depths, to reuse across
+        directions of motion.
+    angle_cache : dict, optional
+        Reuse of the angles across directions (see
+        :func:`translation_stress_per_depth`); one dict per body.
+
+    Returns
+    -------
+    force : numpy.ndarray, shape (B, k, 2)
+        (Fx, Fz) [N], as ``translation_forces(...).force``.
+    heights : numpy.ndarray, shape (B, n)
+        Height of each element centre above the body's lowest point [m].
+    """
+    direction = np.asarray(direction, dtype=float)
+    depths = np.asarray(depths, dtype=float)
+    per_depth, leading = translation_stress_per_depth(
+        body.normals, direction, law, two_sided=body.two_sided, angle_cache=angle_cache
+    )
+    active = body.areas
+    if shadowing:
+        shaded = screened_translation(
+            body.centres, body.normals, body.lengths, direction, leading, two_sided=body.two_sided
+        )
+        active = active * ~shaded
+    weights = per_depth * active[..., None]  # (B, n, 2)
+    if submersion is None:
+        submersion = submersion_of(body, depths)
+    return submersion.force(weights), submersion.heights
+
+
+def translation_stress_per_depth(normals, direction, law, *, two_sided=False, angle_cache=None):
+    """:func:`terradyn.forces.stress_per_depth` for one direction of motion.
+
+    The angles and the leading test are the core's
+    (:func:`terradyn.conventions.intrusion_angles`, :func:`~terradyn.
+    conventions.is_leading`).  Under translation the intrusion angle is the
+    same for every element, so a Fourier law (:class:`~terradyn.laws.
+    FourierLaw`, or a Material holding one) is evaluated by the angle-sum
+    identities ``cos(2 m beta + n gamma) = cos(2 m beta) cos(n gamma) -
+    sin(2 m beta) sin(n gamma)`` (and likewise for sin): two transcendental
+    functions per element instead of two per term.  Any other law is called
+    as ``law.alpha(beta, gamma)``.
+
+    ``angle_cache`` (a dict, one per batch of normals) keeps ``beta``, the
+    sign of ``e`` and ``cos 2m beta``, ``sin 2m beta`` between calls: by the
+    rules of :mod:`terradyn.conventions` they depend on the direction of
+    motion only through the class "horizontal part along +x", "along -x" or
+    "vertical" (``e`` then comes from the normal), so one computation serves
+    every angle of a class.  The intrusion angle itself is taken from
+    :func:`~terradyn.conventions.intrusion_angles` for each direction.
+
+    Returns
+    -------
+    per_depth : numpy.ndarray, shape (..., n, 2)
+        [N/m^3], zero on trailing elements.
+    leading : numpy.ndarray of bool, shape (..., n)
+    """
+    normals = np.asarray(normals, dtype=float)
+    velocities = np.broadcast_to(np.asarray(direction, dtype=float), normals.shape)
+    inner = getattr(law, "law", law)
+    if not isinstance(inner, FourierLaw):
+        return stress_per_depth(normals, velocities, law, two_sided=two_sided)
+    leading = is_leading(normals, velocities, two_sided=two_sided)
+    if angle_cache is None:
+        beta, gamma, sign = intrusion_angles(normals, velocities)
+        common = gamma.flat[0] if gamma.size else 0.0
+        if gamma.size and not np.all(gamma == common):
+            alpha_x, alpha_z = inner.alpha(beta, gamma)
+        else:
+            alpha_x, alpha_z = _fourier_at_one_gamma(inner, beta, float(common))
+        return stress_direction_2d(alpha_x, alpha_z, sign) * leading[..., None], leading
+    d = np.asarray(direction, dtype=float)
+    vertical = abs(d[0]) <= VERTICAL_TOLERANCE * float(np.hypot(d[0], d[1]))
+    key = "vertical" if vertical else float(np.sign(d[0]))
+    if key not in angle_cache:
+        beta, _, sign = intrusion_angles(normals, velocities)
+        angle_cache[key] = (beta, sign, {})
+    beta, sign, trig = angle_cache[key]
+    gamma = float(intrusion_angles(normals.reshape(-1, 2)[:1], d[None, :])[1][0])
+    alpha_x, alpha_z = _fourier_at_one_gamma(inner, beta, gamma, trig=trig)
+    return stress_direction_2d(alpha_x, alpha_z, sign) * leading[..., None], leading
+
+
+def _fourier_at_one_gamma(law, beta, gamma, *, trig=None):
+    """``law.alpha(beta, gamma)`` for a scalar ``gamma`` by the angle-sum identities."""
+    coefficients = {}  # |m| -> [cos-part z, sin-part z, cos-part x, sin-part x]
+    for name, value in zip(law.terms, law.values, strict=True):
+        component, m, n = parse_term(name)
+        cos_n, sin_n = np.cos(n * gamma), np.sin(n * gamma)
+        sign_m = 1.0 if m >= 0 else -1.0
+        # cos(2m b + n g) = cos(2|m| b) cos(n g) - sign(m) sin(2|m| b) sin(n g)
+        # sin(2m b + n g) = sign(m) sin(2|m| b) cos(n g) + cos(2|m| b) sin(n g)
+        if component in "AC":
+            cos_part, sin_part = value * cos_n, -value * sign_m * sin_n
+        else:
+            cos_part, sin_part = value * sin_n, value * sign_m * cos_n
+        slot = coefficients.setdefault(abs(m), [0.0, 0.0, 0.0, 0.0])
+        offset = 0 if component in "AB" else 2
+        slot[offset] += cos_part
+        slot[offset + 1] += sin_part
+    alpha_z = np.zeros_like(beta)
+    alpha_x = np.zeros_like(beta)
+    for m, (cz, sz, cx, sx) in sorted(coefficients.items()):
+        if m == 0:
+            alpha_z = alpha_z + cz
+            alpha_x = alpha_x + cx
+            continue
+        if trig is not None and m in trig:
+            cos_m, sin_m = trig[m]
+        else:
+            cos_m, sin_m = np.cos(2 * m * beta), np.sin(2 * m * beta)
+            if trig is not None:
+                trig[m] = (cos_m, sin_m)
+        alpha_z = alpha_z + cz * cos_m + sz * sin_m
+        alpha_x = alpha_x + cx * cos_m + sx * sin_m
+    return alpha_x, alpha_z
+
+
+class Submersion:
+    """When each element of a batch goes under, for a set of depths.
+
+    ``F_k = sum_n w_n max(0, depths[k] - h_n)`` is piecewise linear in the
+    depth: element ``n`` is submerged from the first depth index ``j_n`` with
+    ``depths[j] > h_n`` on (one ``searchsorted`` on the sorted depths).  The
+    sums of ``w`` and ``w h`` over the submerged elements are then cumulative
+    sums over depth of per-depth bins (one ``bincount``), and
+    ``F_k = depths[k] W_k - H_k``: exact in its decisions, ``O(B (n + k))``,
+    each row independent of the others.  The heights depend only on the body,
+    so one :class:`Submersion` serves every direction of motion.
+
+    Parameters
+    ----------
+    heights : numpy.ndarray, shape (B, n)
+        Element heights above each body's lowest point [m].
+    depths : numpy.ndarray, shape (k,)
+        Depths of the lowest point [m].
+    """
+
+    def __init__(self, heights, depths):
+        self.heights = np.asarray(heights, dtype=float)
+        depths = np.asarray(depths, dtype=float)
+        batch = self.heights.shape[0]
+        self._order = np.argsort(depths, kind="stable")
+        self._sorted = depths[self._order]
+        self._is_sorted = bool(np.all(self._order == np.arange(len(depths))))
+        k = len(depths)
+        first = np.searchsorted(self._sorted, self.heights, side="right")  # (B, n) in 0..k
+        bins = (np.arange(batch)[:, None] * (k + 1) + first).ravel()
+        size = batch * (k + 1)
+        self._bins = np.concatenate([bins + q * size for q in range(4)])  # Wx, Wz, Hx, Hz
+        self._shape = (batch, k + 1)
+
+    def force(self, weights):
+        """``sum_n weights[b, n] * max(0, depths[k] - heights[b, n])`` -> (B, k, 2)."""
+        batch, width = self._shape
+        count = self.heights.size
+        values = np.empty(4 * count)
+        wx, wz = weights[..., 0], weights[..., 1]
+        values[:count] = wx.ravel()
+        values[count : 2 * count] = wz.ravel()
+        np.multiply(wx, self.heights, out=values[2 * count : 3 * count].reshape(wx.shape))
+        np.multiply(wz, self.heights, out=values[3 * count :].reshape(wz.shape))
+        sums = np.bincount(self._bins, values, minlength=4 * batch * width)
+        sums = np.cumsum(sums.reshape(4, batch, width), axis=2)[:, :, :-1]
+        depth = self._sorted
+        force = np.empty((batch, width - 1, 2))
+        np.subtract(depth * sums[0], sums[2], out=force[..., 0])
+        np.subtract(depth * sums[1], sums[3], out=force[..., 1])
+        if self._is_sorted:
+            return force
+        result = np.empty_like(force)
+        result[:, self._order] = force
+        return result
+
+
+def submersion_of(body, depths):
+    """:class:`Submersion` of a batched body (heights above its lowest point)."""
+    heights = body.centres[..., 1] - body.lowest_height()[..., None]
+    return Submersion(heights, depths)
