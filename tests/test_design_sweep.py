@@ -274,15 +274,3 @@ def test_core_translation_forces_batch_axis_equals_single_bodies(small_family):
         np.testing.assert_allclose(batched.area[i], alone.area, rtol=1e-12)
     kernel, _ = translation_force_curves(body, POWDER, direction, depths)
     np.testing.assert_allclose(kernel, batched.force, rtol=1e-12, atol=1e-12)
-
-
-def test_angle_cache_across_directions_changes_nothing(small_family):
-    body = small_family.elements(np.arange(small_family.size))
-    depths = np.linspace(0, 0.05, 11)
-    cache = {}
-    for direction in ([1, -1], [-1, -1], [0, -1], [0, 1], [1, 0.3], [-0.5, -1], [1, -2]):
-        unit = np.asarray(direction, float) / np.hypot(*direction)
-        cached, _ = translation_force_curves(body, POWDER, unit, depths, angle_cache=cache)
-        plain, _ = translation_force_curves(body, POWDER, unit, depths)
-        np.testing.assert_allclose(cached, plain, rtol=1e-13, atol=1e-13)
-    assert set(cache) == {1.0, -1.0, "vertical"}

@@ -26,9 +26,8 @@ faster by exact reformulations of the core:
   depth at which each element submerges (:class:`Submersion`).  That costs
   ``O(n + k)`` per body instead of ``O(n k)``, and it is shared by every
   direction of motion.
-* **The law at one intrusion angle.**  A Fourier law is evaluated by the
-  angle-sum identities, with ``beta`` and its sines shared between angles
-  (:func:`translation_stress_per_depth`).
+* **The law** is the core's :func:`terradyn.forces.stress_per_depth`, which
+  evaluates a Fourier law without any trigonometry.
 
 The angles, the leading test and the stress direction come from
 :mod:`terradyn.conventions`, so the conventions stay in one place.
@@ -42,15 +41,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from terradyn.conventions import (
-    VERTICAL_TOLERANCE,
-    intrusion_angles,
-    is_leading,
-    stress_direction_2d,
-)
 from terradyn.forces import stress_per_depth
 from terradyn.geometry.elements import tangents_of
-from terradyn.laws.fourier import FourierLaw, parse_term
 
 __all__ = [
     "Submersion",
@@ -149,9 +141,7 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
     return out
 
 
-def translation_force_curves(
-    body, law, direction, depths, *, shadowing=True, submersion=None, angle_cache=None
-):
+def translation_force_curves(body, law, direction, depths, *, shadowing=True, submersion=None):
     """Net force on every body of a batch at every depth of a translation.
 
     Parameters
@@ -169,9 +159,6 @@ def translation_force_curves(
     submersion : Submersion, optional
         :func:`submersion_of` this body and these depths, to reuse across
         directions of motion.
-    angle_cache : dict, optional
-        Reuse of the angles across directions (see
-        :func:`translation_stress_per_depth`); one dict per body.
 
     Returns
     -------
@@ -183,7 +170,7 @@ def translation_force_curves(
     direction = np.asarray(direction, dtype=float)
     depths = np.asarray(depths, dtype=float)
     per_depth, leading = translation_stress_per_depth(
-        body.normals, direction, law, two_sided=body.two_sided, angle_cache=angle_cache
+        body.normals, direction, law, two_sided=body.two_sided
     )
     active = body.areas
     if shadowing:
@@ -197,26 +184,11 @@ def translation_force_curves(
     return submersion.force(weights), submersion.heights
 
 
-def translation_stress_per_depth(normals, direction, law, *, two_sided=False, angle_cache=None):
+def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
     """:func:`terradyn.forces.stress_per_depth` for one direction of motion.
 
-    The angles and the leading test are the core's
-    (:func:`terradyn.conventions.intrusion_angles`, :func:`~terradyn.
-    conventions.is_leading`).  Under translation the intrusion angle is the
-    same for every element, so a Fourier law (:class:`~terradyn.laws.
-    FourierLaw`, or a Material holding one) is evaluated by the angle-sum
-    identities ``cos(2 m beta + n gamma) = cos(2 m beta) cos(n gamma) -
-    sin(2 m beta) sin(n gamma)`` (and likewise for sin): two transcendental
-    functions per element instead of two per term.  Any other law is called
-    as ``law.alpha(beta, gamma)``.
-
-    ``angle_cache`` (a dict, one per batch of normals) keeps ``beta``, the
-    sign of ``e`` and ``cos 2m beta``, ``sin 2m beta`` between calls: by the
-    rules of :mod:`terradyn.conventions` they depend on the direction of
-    motion only through the class "horizontal part along +x", "along -x" or
-    "vertical" (``e`` then comes from the normal), so one computation serves
-    every angle of a class.  The intrusion angle itself is taken from
-    :func:`~terradyn.conventions.intrusion_angles` for each direction.
+    The core's trig-free path already evaluates a Fourier law with a few
+    multiply-adds per element, so this only broadcasts the direction.
 
     Returns
     -------
@@ -226,63 +198,7 @@ def translation_stress_per_depth(normals, direction, law, *, two_sided=False, an
     """
     normals = np.asarray(normals, dtype=float)
     velocities = np.broadcast_to(np.asarray(direction, dtype=float), normals.shape)
-    inner = getattr(law, "law", law)
-    if not isinstance(inner, FourierLaw):
-        return stress_per_depth(normals, velocities, law, two_sided=two_sided)
-    leading = is_leading(normals, velocities, two_sided=two_sided)
-    if angle_cache is None:
-        beta, gamma, sign = intrusion_angles(normals, velocities)
-        common = gamma.flat[0] if gamma.size else 0.0
-        if gamma.size and not np.all(gamma == common):
-            alpha_x, alpha_z = inner.alpha(beta, gamma)
-        else:
-            alpha_x, alpha_z = _fourier_at_one_gamma(inner, beta, float(common))
-        return stress_direction_2d(alpha_x, alpha_z, sign) * leading[..., None], leading
-    d = np.asarray(direction, dtype=float)
-    vertical = abs(d[0]) <= VERTICAL_TOLERANCE * float(np.hypot(d[0], d[1]))
-    key = "vertical" if vertical else float(np.sign(d[0]))
-    if key not in angle_cache:
-        beta, _, sign = intrusion_angles(normals, velocities)
-        angle_cache[key] = (beta, sign, {})
-    beta, sign, trig = angle_cache[key]
-    gamma = float(intrusion_angles(normals.reshape(-1, 2)[:1], d[None, :])[1][0])
-    alpha_x, alpha_z = _fourier_at_one_gamma(inner, beta, gamma, trig=trig)
-    return stress_direction_2d(alpha_x, alpha_z, sign) * leading[..., None], leading
-
-
-def _fourier_at_one_gamma(law, beta, gamma, *, trig=None):
-    """``law.alpha(beta, gamma)`` for a scalar ``gamma`` by the angle-sum identities."""
-    coefficients = {}  # |m| -> [cos-part z, sin-part z, cos-part x, sin-part x]
-    for name, value in zip(law.terms, law.values, strict=True):
-        component, m, n = parse_term(name)
-        cos_n, sin_n = np.cos(n * gamma), np.sin(n * gamma)
-        sign_m = 1.0 if m >= 0 else -1.0
-        # cos(2m b + n g) = cos(2|m| b) cos(n g) - sign(m) sin(2|m| b) sin(n g)
-        # sin(2m b + n g) = sign(m) sin(2|m| b) cos(n g) + cos(2|m| b) sin(n g)
-        if component in "AC":
-            cos_part, sin_part = value * cos_n, -value * sign_m * sin_n
-        else:
-            cos_part, sin_part = value * sin_n, value * sign_m * cos_n
-        slot = coefficients.setdefault(abs(m), [0.0, 0.0, 0.0, 0.0])
-        offset = 0 if component in "AB" else 2
-        slot[offset] += cos_part
-        slot[offset + 1] += sin_part
-    alpha_z = np.zeros_like(beta)
-    alpha_x = np.zeros_like(beta)
-    for m, (cz, sz, cx, sx) in sorted(coefficients.items()):
-        if m == 0:
-            alpha_z = alpha_z + cz
-            alpha_x = alpha_x + cx
-            continue
-        if trig is not None and m in trig:
-            cos_m, sin_m = trig[m]
-        else:
-            cos_m, sin_m = np.cos(2 * m * beta), np.sin(2 * m * beta)
-            if trig is not None:
-                trig[m] = (cos_m, sin_m)
-        alpha_z = alpha_z + cz * cos_m + sz * sin_m
-        alpha_x = alpha_x + cx * cos_m + sx * sin_m
-    return alpha_x, alpha_z
+    return stress_per_depth(normals, velocities, law, two_sided=two_sided)
 
 
 class Submersion:

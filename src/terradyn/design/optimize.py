@@ -115,7 +115,6 @@ def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, 
     values = []
     area = None
     submersion = submersion_of(body, depths)
-    angles = {}
     for gamma in gammas:
         force, heights = translation_force_curves(
             body,
@@ -123,7 +122,6 @@ def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, 
             direction_from_intrusion_angle(gamma),
             depths,
             submersion=submersion,
-            angle_cache=angles,
         )
         if area is None:
             area = np.sum(body.areas * ((heights < depths[-1]) & bottom), axis=1)

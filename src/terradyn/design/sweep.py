@@ -246,7 +246,6 @@ def _compute(spec, start, stop):
     bottom = np.arange(body.count) < family.n_elements  # (n,)
     section = enclosed_area(body)
     submersion = submersion_of(body, depths)  # the same for every angle
-    angles = {}  # beta and its sines, shared by angles of one class
     per_gamma = []
     curves = []
     for gamma in spec.gammas:
@@ -258,7 +257,6 @@ def _compute(spec, start, stop):
             depths,
             shadowing=spec.shadowing,
             submersion=submersion,
-            angle_cache=angles,
         )
         fx, fz = force[..., 0], force[..., 1]  # (B, k)
         submerged = (heights < depths[-1]) & bottom
