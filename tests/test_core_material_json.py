@@ -176,3 +176,27 @@ def test_unknown_fields_and_versions_are_refused(tmp_path, data, match):
 def test_format_and_version_are_optional():
     data = {k: v for k, v in _document().items() if k not in ("format", "version")}
     assert material_from_dict(data).name == "test-medium"
+
+
+def test_materials_pickle_for_worker_processes():
+    # Materials go to process pools and Dask workers by pickle (issue 4 sweeps)
+    import pickle
+
+    for name in td.materials.names():
+        material = td.materials.get(name)
+        copy = pickle.loads(pickle.dumps(material))
+        assert copy.name == material.name
+        assert dict(copy.provenance) == dict(material.provenance)
+        assert copy.law.values.tolist() == material.law.values.tolist()
+
+
+def test_atomic_writes_get_ordinary_permissions(tmp_path):
+    import os
+    import stat
+
+    from terradyn.io.atomic import write_text_atomic
+
+    path = write_text_atomic(tmp_path / "note.txt", "hello\n")
+    mask = os.umask(0)
+    os.umask(mask)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask

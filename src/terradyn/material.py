@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from types import MappingProxyType
 
 import numpy as np
@@ -60,6 +60,13 @@ class Material:
         object.__setattr__(self, "gravity", gravity)
         object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
 
+    def __reduce__(self):
+        # the read-only provenance view cannot be pickled: rebuild from a plain dict, so
+        # that materials travel to worker processes and Dask
+        values = {f.name: getattr(self, f.name) for f in fields(self)}
+        values["provenance"] = dict(self.provenance)
+        return (_rebuild, (type(self), values))
+
     def alpha(self, attack_angle, intrusion_angle):
         """Stress per unit depth (alpha_x, alpha_z) [N/m^3] at beta, gamma [rad]."""
         return self.law.alpha(attack_angle, intrusion_angle)
@@ -81,3 +88,7 @@ class Material:
         from terradyn.io.material_json import write_material
 
         return write_material(self, path)
+
+
+def _rebuild(cls, values):
+    return cls(**values)
