@@ -11,12 +11,14 @@ here stands in for them.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from terradyn.conventions import N_PER_CM3
 from terradyn.io.material_json import read_material
 from terradyn.laws.fourier import FourierLaw
 from terradyn.material import Material
 
-__all__ = ["DEMO_POWDER", "LI2013_GENERIC", "describe", "get", "load", "names"]
+__all__ = ["DEMO_POWDER", "LI2013_GENERIC", "describe", "get", "load", "names", "resolve"]
 
 #: dimensionless first-order coefficients of the generic law, Li, Zhang and
 #: Goldman (2013) Science 339:1408 (sum of the A/B terms is 1)
@@ -155,6 +157,42 @@ def get(name, *, zeta=None):
     if name not in ("li2013-generic", "glass-beads"):
         raise ValueError(f"zeta: material {name!r} is a full fit and takes no zeta")
     return factory(zeta)
+
+
+def resolve(material, *, argument="material"):
+    """A :class:`Material` from a preset name, a material JSON path, or itself.
+
+    Parameters
+    ----------
+    material : Material, str or path-like
+        A material, one of :func:`names`, or the path of a material file.
+    argument : str
+        Name of the argument or option, for error messages.
+
+    Raises
+    ------
+    ValueError
+        If a string is neither a preset nor an existing file (the message
+        lists the presets).
+    FileNotFoundError
+        For a ``.json`` path that does not exist.
+
+    Examples
+    --------
+    >>> resolve("poppy-cp").name
+    'poppy-cp'
+    """
+    if isinstance(material, Material):
+        return material
+    text = str(material)
+    if text in _PRESETS:
+        return get(text)
+    path = Path(text)
+    if path.is_file():
+        return load(path)
+    if path.suffix.lower() == ".json":
+        raise FileNotFoundError(f"{argument}: material file {text} does not exist")
+    raise ValueError(f"{argument}: {text!r} is neither a JSON file nor one of {list(_PRESETS)}")
 
 
 def load(path):

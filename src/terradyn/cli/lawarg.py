@@ -1,4 +1,4 @@
-"""Command-line helpers shared by the fitting commands: LAW arguments, report folders."""
+"""Command-line helpers shared by the fitting commands: progress bars, report folders."""
 
 from __future__ import annotations
 
@@ -8,28 +8,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from terradyn import materials
-
-__all__ = ["progress", "report_folder", "resolve_law"]
-
-
-def resolve_law(text, *, option="LAW"):
-    """A material from a preset name or a material JSON path.
-
-    Raises
-    ------
-    ValueError
-        If ``text`` is neither an existing file nor a preset name.
-    """
-    if Path(text).is_file():
-        return materials.load(text)
-    if text.endswith(".json"):
-        raise FileNotFoundError(f"{option}: material file {text} does not exist")
-    if text not in materials.names():
-        raise ValueError(
-            f"{option}: {text!r} is neither a JSON file nor one of {list(materials.names())}"
-        )
-    return materials.get(text)
+__all__ = ["progress", "report_folder"]
 
 
 @contextlib.contextmanager

@@ -32,31 +32,13 @@ from terradyn.design.optimize import optimize
 from terradyn.design.report import Block, angle_blocks, render_html, render_markdown
 from terradyn.design.sweep import DEFAULT_GAMMAS_DEG, SweepSpec, check_folder, sweep
 from terradyn.io.atomic import write_text_atomic
-from terradyn.material import Material
 
-__all__ = ["StudyResult", "resolve_material", "run_study"]
+__all__ = ["StudyResult", "run_study"]
 
 DEFAULT_MATERIAL = "demo-powder"
 DEFAULT_COMPARISON = "glass-beads"
 #: the study's figure of one intrusion and its force curves used gamma = 70 deg
 CURVE_GAMMA_DEG = 70.0
-
-
-def resolve_material(material):
-    """A :class:`Material` from a preset name, a JSON file path, or itself."""
-    from terradyn import materials
-
-    if isinstance(material, Material):
-        return material
-    text = str(material)
-    if text in materials.names():
-        return materials.get(text)
-    path = Path(text)
-    if path.suffix == ".json" or path.exists():
-        return materials.load(path)
-    raise ValueError(
-        f"material: {text!r} is neither a preset {list(materials.names())} nor a material file"
-    )
 
 
 def describe_material(material):
@@ -156,7 +138,10 @@ def run_study(
     family = default_family() if family is None else family
     if not isinstance(family, FootpadFamily):
         raise TypeError(f"family: expected a FootpadFamily, got {type(family).__name__}")
-    main_material, other_material = resolve_material(material), resolve_material(comparison)
+    from terradyn import materials
+
+    main_material = materials.resolve(material)
+    other_material = materials.resolve(comparison)
     gammas = np.radians(np.asarray(gammas_deg, dtype=float))
     spec = SweepSpec(family, main_material, gammas=gammas, max_depth=max_depth, n_depths=n_depths)
     other_spec = SweepSpec(

@@ -6,7 +6,8 @@ import argparse
 import csv
 import io
 
-from terradyn.cli.lawarg import report_folder, resolve_law
+from terradyn import materials
+from terradyn.cli.lawarg import report_folder
 from terradyn.fitting.compare import horizontal_vertical_ratio, scaled_coefficients
 
 
@@ -44,8 +45,8 @@ def _table(first, second):
 
 
 def run(args):
-    first = resolve_law(args.first, option="first LAW")
-    second = resolve_law(args.second, option="second LAW")
+    first = materials.resolve(args.first, argument="first LAW")
+    second = materials.resolve(args.second, argument="second LAW")
     text = _table(first, second)
     if args.output:
         from terradyn.plotting import fitting as figures

@@ -47,17 +47,6 @@ def builtin_shape(name, *, width):
     )
 
 
-def resolve_material(text):
-    """A material from a preset name or a JSON file path."""
-    if text.endswith(".json") or Path(text).is_file():
-        return materials.load(text)
-    if text not in materials.names():
-        raise CommandError(
-            f"--material: {text!r} is neither a JSON file nor one of {list(materials.names())}"
-        )
-    return materials.get(text)
-
-
 def _finite(value, option):
     if not np.isfinite(value):
         raise CommandError(f"{option}: expected a finite number, got {value}")
@@ -134,7 +123,7 @@ def run(args):
         raise CommandError(f"-o: {output} is a folder; expected a CSV file path")
     if args.plot and Path(args.plot).is_dir():
         raise CommandError(f"--plot: {args.plot} is a folder; expected a PNG file path")
-    material = resolve_material(args.material)
+    material = materials.resolve(args.material, argument="--material")
     if Path(args.shape).suffix.lower() == ".csv" or Path(args.shape).is_file():
         points = read_points(args.shape)
         build = geometry.outline if args.profile == "closed" else geometry.polyline

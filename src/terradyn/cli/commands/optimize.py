@@ -48,12 +48,12 @@ def register(subparsers):
 
 
 def run(args):
+    from terradyn import materials
     from terradyn.design import optimize
-    from terradyn.design.study import resolve_material
     from terradyn.io.atomic import write_text_atomic
 
     family = family_from_args(args)
-    material = resolve_material(args.material)
+    material = materials.resolve(args.material, argument="--material")
     budget = None if args.area_budget_cm2 is None else args.area_budget_cm2 * 1e-4
     result = optimize(
         family,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from terradyn.cli.commands.force import resolve_material
+from terradyn import materials
 from terradyn.cli.main import CommandError
 
 
@@ -31,7 +31,7 @@ def run(args):
         raise CommandError(f"--resolution: expected at least 2, got {args.resolution}")
     if Path(args.output).is_dir():
         raise CommandError(f"-o: {args.output} is a folder; expected a PNG file path")
-    material = resolve_material(args.material)
+    material = materials.resolve(args.material, argument="MATERIAL")
     from terradyn.plotting._backend import save
     from terradyn.plotting.core import law_heatmaps
 

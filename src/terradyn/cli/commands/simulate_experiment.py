@@ -6,8 +6,8 @@ import argparse
 import math
 from pathlib import Path
 
-from terradyn import experiments
-from terradyn.cli.lawarg import progress, resolve_law
+from terradyn import experiments, materials
+from terradyn.cli.lawarg import progress
 from terradyn.conventions import CM
 
 
@@ -53,7 +53,7 @@ def register(subparsers):
 
 
 def run(args):
-    law = resolve_law(args.law)
+    law = materials.resolve(args.law, argument="LAW")
     output = Path(args.output)
     if output.exists() and not args.overwrite and (not output.is_dir() or any(output.iterdir())):
         raise ValueError(f"-o/--output: {output} exists and is not empty (use --overwrite)")

@@ -65,11 +65,11 @@ def register(subparsers):
 
 
 def run(args):
+    from terradyn import materials
     from terradyn.design import SweepSpec, extremes, sweep
-    from terradyn.design.study import resolve_material
 
     family = family_from_args(args)
-    material = resolve_material(args.material)
+    material = materials.resolve(args.material, argument="--material")
     spec = SweepSpec(
         family,
         material,

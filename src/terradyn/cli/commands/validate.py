@@ -7,8 +7,8 @@ import csv
 import io
 import math
 
-from terradyn import geometry
-from terradyn.cli.lawarg import report_folder, resolve_law
+from terradyn import geometry, materials
+from terradyn.cli.lawarg import report_folder
 from terradyn.conventions import CM
 from terradyn.experiments.curves import read_force_curve
 from terradyn.fitting.validation import validate_forces
@@ -74,7 +74,7 @@ def _prediction_csv(result):
 def run(args):
     if not math.isfinite(args.gamma_deg) or not -90 <= args.gamma_deg <= 90:
         raise ValueError(f"--gamma-deg: expected an angle in [-90, 90], got {args.gamma_deg}")
-    law = resolve_law(args.law, option="--law")
+    law = materials.resolve(args.law, argument="--law")
     body = _body(args)
     depth, force = read_force_curve(args.measured)
     result = validate_forces(
