@@ -10,7 +10,7 @@ Quick start
 47.5
 """
 
-from terradyn import conventions, geometry, kinematics, laws, materials
+from terradyn import conventions, geometry, geometry3d, kinematics, laws, materials
 from terradyn.forces import element_stresses, resultants
 from terradyn.material import Material
 from terradyn.simulate import ForceHistory, force_vs_depth, simulate
@@ -25,6 +25,7 @@ __all__ = [
     "element_stresses",
     "force_vs_depth",
     "geometry",
+    "geometry3d",
     "kinematics",
     "laws",
     "materials",
