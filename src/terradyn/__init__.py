@@ -10,7 +10,18 @@ Quick start
 47.5
 """
 
-from terradyn import conventions, geometry, geometry3d, kinematics, laws, materials
+from terradyn import (
+    conventions,
+    forces3d,
+    geometry,
+    geometry3d,
+    gravity,
+    kinematics,
+    kinematics3d,
+    laws,
+    materials,
+    simulate3d,
+)
 from terradyn.forces import element_stresses, resultants
 from terradyn.material import Material
 from terradyn.simulate import ForceHistory, force_vs_depth, simulate
@@ -24,11 +35,15 @@ __all__ = [
     "conventions",
     "element_stresses",
     "force_vs_depth",
+    "forces3d",
     "geometry",
     "geometry3d",
+    "gravity",
     "kinematics",
+    "kinematics3d",
     "laws",
     "materials",
     "resultants",
     "simulate",
+    "simulate3d",
 ]

@@ -14,6 +14,19 @@ __all__ = ["EARTH_GRAVITY", "Material"]
 EARTH_GRAVITY = 9.81
 
 
+def _finite(value, name, *, positive):
+    if isinstance(value, bool):
+        raise TypeError(f"{name}: expected a number, got {value!r}")
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name}: expected a number, got {value!r}") from None
+    if not np.isfinite(value) or (value <= 0 if positive else value < 0):
+        expected = "a positive finite number" if positive else "a finite number >= 0"
+        raise ValueError(f"{name}: expected {expected}, got {value}")
+    return value
+
+
 @dataclass(frozen=True)
 class Material:
     """A granular or powder medium described by a stress law.
@@ -32,6 +45,16 @@ class Material:
         Gravitational acceleration the law was measured at [m/s^2].
     provenance : Mapping
         Free-form, JSON-serialisable record (fit quality, data hash, date).
+    density : float or None
+        Bulk density of the medium [kg/m^3], used by the inertial term of
+        dynamic RFT; None when unknown.
+    inertia_coefficient : float or None
+        ``lambda`` [-] of the dynamic-RFT inertial stress
+        ``lambda rho (v . n)^2`` (Agarwal et al. 2021); None when unknown.
+    cohesion : float
+        Cohesive offset [Pa]: the stress intercept at zero depth of a
+        horizontal plate pushed straight down.  It does not scale with
+        gravity (see :mod:`terradyn.gravity`); 0 for a cohesionless medium.
 
     Examples
     --------
@@ -48,6 +71,9 @@ class Material:
     notes: str = ""
     gravity: float = EARTH_GRAVITY
     provenance: Mapping = field(default_factory=dict)
+    density: float | None = None
+    inertia_coefficient: float | None = None
+    cohesion: float = 0.0
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
@@ -58,6 +84,11 @@ class Material:
         if not np.isfinite(gravity) or gravity <= 0:
             raise ValueError(f"gravity: expected a positive finite value [m/s^2], got {gravity}")
         object.__setattr__(self, "gravity", gravity)
+        for name in ("density", "inertia_coefficient"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, _finite(value, name, positive=True))
+        object.__setattr__(self, "cohesion", _finite(self.cohesion, "cohesion", positive=False))
         object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
 
     def alpha(self, attack_angle, intrusion_angle):

@@ -13,6 +13,13 @@ Format (version 1)::
       "provenance": {...}
     }
 
+Optional fields (absent in older files, which still load):
+``"density_kg_m3"`` (bulk density), ``"inertia_coefficient"`` (lambda of
+dynamic RFT), ``"cohesion_Pa"`` (cohesive offset, default 0).  A 3D-RFT
+material has ``"law": "rft3d"`` and ``coefficients`` ``{"xi": {"n": xi_n},
+"friction": {"surface": mu_surf}, "c1": {"0": ..., "19": ...}, "c2": ...,
+"c3": ...}`` with ``xi_n`` in ``units`` and ``c1..c3`` dimensionless.
+
 ``coefficients`` maps a component (A, B, C, D) to ``"m,n": value``.  Units of
 the coefficients are one of :data:`STRESS_GRADIENT_UNITS`.
 """
@@ -37,6 +44,14 @@ __all__ = [
 
 #: accepted units of stress per unit depth, with their value in N/m^3
 STRESS_GRADIENT_UNITS = {"N/m^3": 1.0, "kN/m^3": 1.0e3, "N/cm^3": 1.0e6, "N/mm^3": 1.0e9}
+
+
+#: optional fields of a material file: (key, Material attribute, must be > 0)
+_OPTIONAL_FIELDS = (
+    ("density_kg_m3", "density", True),
+    ("inertia_coefficient", "inertia_coefficient", True),
+    ("cohesion_Pa", "cohesion", False),
+)
 
 
 class MaterialFileError(ValueError):
@@ -91,6 +106,17 @@ def material_from_dict(data, *, source="material"):
     provenance = data.get("provenance", {})
     if not isinstance(provenance, dict):
         _fail(source, "field 'provenance': expected an object")
+    optional = {}
+    for key, attribute, positive in _OPTIONAL_FIELDS:
+        if key not in data:
+            continue
+        value = data[key]
+        ok = not isinstance(value, bool) and isinstance(value, int | float)
+        ok = ok and math.isfinite(value) and (value > 0 if positive else value >= 0)
+        if not ok:
+            expected = "a positive number" if positive else "a number >= 0"
+            _fail(source, f"field '{key}': expected {expected}, got {value!r}")
+        optional[attribute] = float(value)
     return Material(
         name=name,
         law=law,
@@ -98,6 +124,7 @@ def material_from_dict(data, *, source="material"):
         notes=str(data.get("notes", "")),
         gravity=float(gravity),
         provenance=provenance,
+        **optional,
     )
 
 
@@ -107,7 +134,7 @@ def material_to_dict(material, *, units="N/cm^3"):
         raise ValueError(
             f"units: unknown unit {units!r}; expected one of {list(STRESS_GRADIENT_UNITS)}"
         )
-    return {
+    data = {
         "format": "terradyn-material",
         "version": 1,
         "name": material.name,
@@ -119,6 +146,11 @@ def material_to_dict(material, *, units="N/cm^3"):
         "gravity_m_s2": material.gravity,
         "provenance": dict(material.provenance),
     }
+    for key, attribute, _ in _OPTIONAL_FIELDS:
+        value = getattr(material, attribute, None)
+        if value is not None and not (attribute == "cohesion" and value == 0):
+            data[key] = value
+    return data
 
 
 def read_material(path):

@@ -9,15 +9,20 @@ from terradyn.laws.fourier import (
     parse_term,
     term_set,
 )
+from terradyn.laws.projection import ProjectedLaw, as_law3d
+from terradyn.laws.rft3d import RFT3DLaw
 
 #: law kinds that a Material JSON file may name, and the class that reads each
-LAW_KINDS = {"fourier2d": FourierLaw}
+LAW_KINDS = {"fourier2d": FourierLaw, "rft3d": RFT3DLaw}
 
 __all__ = [
     "FULL_TERMS",
     "LAW_KINDS",
     "LI2013_TERMS",
     "FourierLaw",
+    "ProjectedLaw",
+    "RFT3DLaw",
+    "as_law3d",
     "design_matrix",
     "format_term",
     "parse_term",
