@@ -85,7 +85,9 @@ def test_vector_form_matches_local_frame_and_rotates(beta, gamma, psi, turn):
     n, v = _local_frame_vectors(beta, gamma, psi)
     rotation = Rotation.from_euler("z", turn)
     law = RFT3DLaw(1.0)
-    local = local_alpha(beta, gamma, psi)
+    # an upward normal (beta > pi/2) is evaluated on the lower normal: pi - beta, psi + pi
+    local = (local_alpha(beta, gamma, psi) if beta <= np.pi / 2
+             else local_alpha(np.pi - beta, gamma, psi + np.pi))  # fmt: skip
     assert law.stress_per_depth(n, v) == pytest.approx(local, abs=1e-12)
     turned = law.stress_per_depth(rotation.apply(n), rotation.apply(v))
     assert turned == pytest.approx(rotation.apply(local), abs=1e-12)
@@ -202,3 +204,15 @@ def test_bad_new_fields_are_named(tmp_path):
     del rft["coefficients"]["xi"]
     with pytest.raises(ValueError, match="xi"):
         material_from_dict(rft)
+
+
+def test_upward_leading_face_uses_the_plates_lower_normal():
+    # literature.md section 6: one documented rule for faces that lead pointing up
+    law = RFT3DLaw(1.0)
+    up = law.stress_per_depth([0.0, 0.0, 1.0], [0.0, 0.0, 1.0])
+    lower = local_alpha(0.0, -np.pi / 2, 0.0)  # lower normal (beta = 0), moving up
+    assert up == pytest.approx(lower, abs=1e-15)
+    assert up[2] < 0  # a plate pulled up is held back, never pushed out
+    n = np.array([0.3, 0.2, 0.9]) / np.linalg.norm([0.3, 0.2, 0.9])
+    v = np.array([1.0, 0.0, 0.5]) / np.hypot(1.0, 0.5)
+    assert law.stress_per_depth(n, v) == pytest.approx(law.stress_per_depth(-n, v))

@@ -90,10 +90,10 @@ class Motion3D:
         """The same motion seen after turning the fixed frame by ``rotation``
         (positions, orientations and velocities all turned)."""
         return Motion3D(
-            rotation.apply(self.positions),
+            rotation.apply(np.array(self.positions)),
             rotation * self.orientations,
-            rotation.apply(self.velocities),
-            rotation.apply(self.angular_velocities),
+            rotation.apply(np.array(self.velocities)),
+            rotation.apply(np.array(self.angular_velocities)),
             self.times,
         )
 

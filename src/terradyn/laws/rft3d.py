@@ -22,6 +22,21 @@ with the medium scale ``xi_n = rho_c g (894 mu^3 - 386 mu^2 + 89 mu)``
 [N/m^3].  An optional surface-friction cap limits the part of ``alpha``
 tangent to the element to ``mu_surf`` times its normal part.
 
+Faces that lead while pointing up (one documented rule)
+-------------------------------------------------------
+With ``n = (cos psi sin beta, sin psi sin beta, -cos beta)`` and ``beta`` in
+[0, pi/2], every plate orientation is described once, by the normal of its
+lower side; the motion (``gamma`` in [-pi/2, pi/2]) tells which side leads,
+as in Li's 2D law.  terradyn therefore evaluates the cubic with the
+element's normal when it points down or sideways and with its reverse when
+it points up (``n_z > VERTICAL_TOLERANCE``); the stress is the same vector
+either way it is written.  Evaluated literally on an upward normal
+(``x2 < 0``), the cubic leaves that range: a horizontal plate pulled straight
+up would be pushed *out* with ``alpha_z = +2.05``, while on its lower normal
+it is held back with ``alpha_z = -0.079`` (Li's 2D law: ``-0.25``).  This is
+terradyn's reading of the parametrisation, to be checked against the paper's
+tool.  Exactly vertical faces keep their own (leading) normal.
+
 The coefficients are those of the paper's MATLAB tool (full precision).  Two
 widely copied transcriptions carry typos at ``c2[17]`` and ``c3[16]``
 (MATLAB, 1-based; ``[1, 16]`` and ``[2, 15]`` here); the values here match
@@ -34,6 +49,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from terradyn.conventions import VERTICAL_TOLERANCE
 
 __all__ = [
     "AGARWAL2023_COEFFICIENTS",
@@ -264,7 +281,8 @@ class RFT3DLaw:
         """Stress per unit depth on an element facing its motion.
 
         Trusts its inputs: unit normals, unit velocity directions; no leading
-        test (see :func:`terradyn.forces3d.element_stresses_3d`).
+        test (see :func:`terradyn.forces3d.element_stresses_3d`).  An upward
+        normal is replaced by its reverse (module notes).
 
         Parameters
         ----------
@@ -281,6 +299,8 @@ class RFT3DLaw:
         n, v = np.broadcast_arrays(
             np.asarray(normals, dtype=float), np.asarray(directions, dtype=float)
         )
+        # the plate's lower normal (see the module notes on upward faces)
+        n = np.where(n[..., 2:3] > VERTICAL_TOLERANCE, -n, n)
         x3 = np.sum(n * v, axis=-1)
         f = basis(-v[..., 2], -n[..., 2], x3) @ self.coefficients.T  # (..., 3)
         alpha = f[..., 0:1] * n + f[..., 1:2] * v
