@@ -28,8 +28,12 @@ def _down(depths, *, speed=SLOW, start=(0.0, 0.0, 0.0)):
     [
         td.geometry.box(length=0.06, height=0.02, width=0.04),
         td.geometry.wedge(length=0.05, height=0.03, width=0.03),
-        td.geometry.spline([[0, 0], [0.02, -0.01], [0.05, 0.0], [0.03, 0.02]], width=0.02,
-                           closed=True, n_elements=40),  # fmt: skip
+        td.geometry.spline(
+            [[0, 0], [0.02, -0.01], [0.05, 0.0], [0.03, 0.02]],
+            width=0.02,
+            closed=True,
+            n_elements=40,
+        ),
         td.geometry.plate(length=0.025, width=0.038, attack_angle=0.3),
     ],
 )
