@@ -33,6 +33,7 @@ __all__ = [
     "Material",
     "__version__",
     "conventions",
+    "dynamics",
     "element_stresses",
     "force_vs_depth",
     "forces3d",

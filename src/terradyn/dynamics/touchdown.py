@@ -1,0 +1,406 @@
+"""Touchdown of a lander leg on granular ground, integrated until it stops.
+
+Model
+-----
+The leg carries its share ``m`` of the lander's mass on a rigid footpad (any
+:class:`~terradyn.geometry3d.Elements3D`) that keeps its orientation.  At
+``t = 0`` the pad's lowest element centroid touches the free surface and the
+leg moves at ``velocity``.  Newton's law ``m a = F(x, v) - m g z`` with the
+RFT force ``F`` of :func:`terradyn.simulate3d.body_force` (quasi-static, plus
+the dynamic-RFT inertial term when asked) is integrated with
+:func:`scipy.integrate.solve_ivp` (DOP853).  The run ends when the leg stops
+sinking: the event ``v_z = 0`` (crossing upward).  Under quasi-static RFT the
+force depends on the direction of motion only, so this stop is exact and the
+medium then holds the pad (its resistance at the stop depth exceeds ``m g``).
+
+Crushable stroke
+----------------
+Optionally the leg holds a crushable element of length ``stroke`` that
+yields at ``crush_force``.  The pad is treated as massless: while the soil
+force is below ``crush_force`` leg and pad move together; when it reaches
+it, the pad is held at that depth and the mass decelerates at
+``crush_force / m - g`` while the stroke shortens, until the mass stops or
+the stroke is used up (then leg and pad move together again).  This
+force-limiter model is for vertical touchdown (the velocity must be
+vertical) and neglects the pad's further sinking while the stroke crushes.
+
+Gravity
+-------
+The material is carried to the touchdown gravity with
+:func:`terradyn.gravity.at_gravity` (frictional part times ``g /
+g_measured``, cohesion unchanged).  A quasi-static run at a Froude number
+``|v0|^2 / (g L)`` above 1.5 warns (:class:`~terradyn.simulate3d.InertiaWarning`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from terradyn.forces3d import element_stresses_3d
+from terradyn.geometry3d.elements import Elements3D
+from terradyn.gravity import at_gravity, surface_gravity
+from terradyn.material import Material
+from terradyn.simulate3d import _warn_froude, froude_number, medium_parameters
+
+__all__ = ["LanderLeg", "Touchdown", "touchdown"]
+
+_SAMPLES = 400  # history samples per integrated phase
+
+
+def _positive(value, name, *, allow_zero=False):
+    if isinstance(value, bool):
+        raise TypeError(f"{name}: expected a number, got {value!r}")
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name}: expected a number, got {value!r}") from None
+    if not np.isfinite(value) or value < 0 or (value == 0 and not allow_zero):
+        expected = ">= 0" if allow_zero else "> 0"
+        raise ValueError(f"{name}: expected a finite value {expected}, got {value}")
+    return value
+
+
+@dataclass(frozen=True)
+class LanderLeg:
+    """One leg of a lander.
+
+    Parameters
+    ----------
+    mass : float
+        The leg's share of the lander's mass [kg].
+    footpad : Elements3D
+        The pad in its own frame (a single body).
+    crush_force : float or None
+        Force at which the crushable stroke yields [N]; None for a rigid leg.
+    stroke : float
+        Length of the crushable stroke [m].
+    """
+
+    mass: float
+    footpad: Elements3D
+    crush_force: float | None = None
+    stroke: float = 0.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "mass", _positive(self.mass, "mass"))
+        if not isinstance(self.footpad, Elements3D):
+            raise TypeError(
+                f"footpad: expected terradyn.geometry3d.Elements3D, got {type(self.footpad)}"
+            )
+        if self.footpad.batch_shape != ():
+            raise ValueError(f"footpad: expected a single body, got {self.footpad.batch_shape}")
+        object.__setattr__(self, "stroke", _positive(self.stroke, "stroke", allow_zero=True))
+        if self.crush_force is not None:
+            object.__setattr__(self, "crush_force", _positive(self.crush_force, "crush_force"))
+            if self.stroke == 0:
+                raise ValueError("stroke: a crushable leg needs a stroke > 0 [m]")
+
+
+@dataclass(frozen=True)
+class Touchdown:
+    """Result of :func:`touchdown`.
+
+    Attributes
+    ----------
+    sinkage : float
+        Final depth of the pad's lowest element centroid [m].
+    peak_force : float
+        Largest magnitude of the force of the ground on the leg [N] (over
+        the history samples, which include the stop).
+    peak_deceleration : float
+        Largest net upward acceleration of the leg mass ``F_z / m - g``
+        [m/s^2].
+    stop_time : float
+        Time at which the leg stopped sinking [s].
+    stopped : bool
+        False when ``max_time`` was reached first.
+    stroke_used : float
+        Crushed length of the stroke [m].
+    final_velocity : numpy.ndarray, shape (3,)
+        Velocity at the stop [m/s] (horizontal sliding may remain).
+    froude : float
+        ``|v0|^2 / (g L)`` with ``L`` the pad size [-].
+    gravity : float
+        [m/s^2].
+    inertia : bool
+        Whether the inertial term was on.
+    times : numpy.ndarray, shape (k,)
+        [s].
+    positions, velocities : numpy.ndarray, shape (k, 3)
+        Pad frame origin [m] and leg velocity [m/s].
+    depths : numpy.ndarray, shape (k,)
+        Depth of the pad's lowest centroid [m].
+    forces : numpy.ndarray, shape (k, 3)
+        Force of the ground on the leg [N] (the crush force while crushing).
+    """
+
+    sinkage: float
+    peak_force: float
+    peak_deceleration: float
+    stop_time: float
+    stopped: bool
+    stroke_used: float
+    final_velocity: np.ndarray
+    froude: float
+    gravity: float
+    inertia: bool
+    times: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    depths: np.ndarray
+    forces: np.ndarray
+
+    def __post_init__(self):
+        for name in ("final_velocity", "times", "positions", "velocities", "depths", "forces"):
+            value = np.array(getattr(self, name), dtype=float)
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    def summary(self):
+        """The scalar results as a JSON-ready dict with unit-named keys."""
+        return {
+            "sinkage_m": self.sinkage,
+            "peak_force_N": self.peak_force,
+            "peak_deceleration_m_s2": self.peak_deceleration,
+            "stop_time_s": self.stop_time,
+            "stopped": self.stopped,
+            "stroke_used_m": self.stroke_used,
+            "final_velocity_m_s": self.final_velocity.tolist(),
+            "froude": self.froude,
+            "gravity_m_s2": self.gravity,
+            "inertia": self.inertia,
+        }
+
+
+class _Ground:
+    """RFT force on the pad, for one state or many (vectorised).
+
+    Horizontal velocity components below ``noise_floor`` [m/s] are rounding
+    noise (a pad pushed straight down picks up ~1e-18 m/s sideways from
+    1e-17 rounding in the law); they are set to zero, so that the direction
+    of a leg coming to rest is not decided by noise.  The vertical component
+    is kept: it changes sign at the stop event.
+    """
+
+    def __init__(self, pad, law, *, surface_height, cohesion, inertia, noise_floor):
+        self.pad, self.law = pad, law
+        self.surface_height, self.cohesion, self.inertia = surface_height, cohesion, inertia
+        self.noise_floor = noise_floor
+
+    def clean(self, velocities):
+        velocities = np.array(np.atleast_2d(velocities), dtype=float)
+        horizontal = velocities[:, :2]
+        velocities[:, :2] = np.where(np.abs(horizontal) > self.noise_floor, horizontal, 0.0)
+        return velocities
+
+    def history_forces(self, positions, velocities):
+        """Forces along a history; a sample at rest takes the direction of
+        the last moving sample (the limit of the force as the leg stops)."""
+        velocities = self.clean(velocities)
+        speed = np.linalg.norm(velocities, axis=1)
+        moving = speed > self.noise_floor
+        last = np.maximum.accumulate(np.where(moving, np.arange(len(speed)), 0))
+        previous = velocities[last] / np.where(speed[last] > 0, speed[last], 1.0)[:, None]
+        velocities = np.where(moving[:, None], velocities, previous * self.noise_floor)
+        return self.forces(positions, velocities)
+
+    def forces(self, positions, velocities):
+        positions = np.atleast_2d(positions)
+        velocities = np.broadcast_to(self.clean(velocities), positions.shape)
+        centres = self.pad.centres + positions[:, None, :]
+        stresses, _ = element_stresses_3d(
+            self.pad.normals, velocities[:, None, :], self.surface_height - centres[..., 2],
+            self.law, closed=self.pad.closed, cohesion=self.cohesion, inertia=self.inertia,
+        )  # fmt: skip
+        return np.einsum("kni,n->ki", stresses, self.pad.areas)
+
+
+def _integrate(ground, mass, gravity, state, t0, max_time, crush_force, rtol):
+    """Leg and pad together until stop, crush onset or max_time."""
+
+    def rhs(t, y):
+        force = ground.forces(y[:3], y[3:])[0]
+        return np.concatenate([y[3:], force / mass - np.array([0.0, 0.0, gravity])])
+
+    def stop(t, y):
+        return y[5]
+
+    stop.terminal, stop.direction = True, 1.0
+    events = [stop]
+    if crush_force is not None:
+
+        def crush(t, y):
+            return ground.forces(y[:3], y[3:])[0, 2] - crush_force
+
+        crush.terminal, crush.direction = True, 1.0
+        events.append(crush)
+    solution = solve_ivp(
+        rhs, (t0, t0 + max_time), state, method="DOP853", events=events,
+        dense_output=True, rtol=rtol, atol=1e-12,
+    )  # fmt: skip
+    if solution.status == -1:
+        raise RuntimeError(f"touchdown: integration failed ({solution.message})")
+    end = solution.t[-1]
+    times = np.union1d(np.linspace(t0, end, _SAMPLES), solution.t)
+    states = solution.sol(times).T
+    states[-1] = solution.y[:, -1]
+    which = None
+    for index, found in enumerate(solution.t_events):
+        if len(found):
+            which = ("stop", "crush")[index]
+    return times, states, which
+
+
+def touchdown(
+    leg,
+    material,
+    *,
+    velocity,
+    gravity=None,
+    inertia=False,
+    surface_height=0.0,
+    max_time=100.0,
+    rtol=1e-10,
+):
+    """Integrate a lander leg's touchdown until it stops sinking.
+
+    Parameters
+    ----------
+    leg : LanderLeg
+    material : Material
+        Its law (2D laws through the Treers projection), cohesion, density
+        and inertia coefficient; carried to ``gravity``.
+    velocity : array_like, shape (3,)
+        Velocity at touchdown [m/s]; ``v_z <= 0``.
+    gravity : str or float, optional
+        Name (``"moon"``, ...) or value [m/s^2]; default the material's.
+    inertia : bool
+        Add the dynamic-RFT inertial stress.
+    surface_height : float
+        [m].
+    max_time : float
+        Give up after this long [s] (``stopped`` is then False).
+    rtol : float
+        Relative tolerance of the integrator.
+
+    Returns
+    -------
+    Touchdown
+
+    Warns
+    -----
+    InertiaWarning
+        Quasi-static run at a Froude number above 1.5.
+
+    Examples
+    --------
+    A 0.3 m disk carrying 100 kg lands at 0.5 m/s on the Moon (generic law):
+
+    >>> import terradyn as td
+    >>> leg = td.dynamics.LanderLeg(mass=100.0, footpad=td.geometry3d.disk(diameter=0.3))
+    >>> result = td.dynamics.touchdown(leg, td.materials.get("li2013-generic"),
+    ...                                velocity=[0, 0, -0.5], gravity="moon")
+    >>> round(result.sinkage * 100, 2)   # [cm]; z* = [m g + sqrt((m g)^2 + k m v0^2)] / k
+    6.23
+    """
+    if not isinstance(leg, LanderLeg):
+        raise TypeError(f"leg: expected terradyn.dynamics.LanderLeg, got {type(leg).__name__}")
+    if not isinstance(material, Material):
+        raise TypeError(f"material: expected terradyn.Material, got {type(material).__name__}")
+    velocity = np.asarray(velocity, dtype=float)
+    if velocity.shape != (3,) or not np.isfinite(velocity).all():
+        raise ValueError(f"velocity: expected three finite numbers [m/s], got {velocity.tolist()}")
+    if velocity[2] > 0:
+        raise ValueError(f"velocity: expected v_z <= 0 (toward the ground), got {velocity[2]}")
+    if leg.crush_force is not None and np.hypot(velocity[0], velocity[1]) > 0:
+        raise ValueError(
+            "velocity: the crushable-stroke model is for vertical touchdown; "
+            f"got a horizontal part {velocity[:2].tolist()} m/s"
+        )
+    max_time = _positive(max_time, "max_time")
+    g = material.gravity if gravity is None else surface_gravity(gravity)
+    medium = at_gravity(material, g)
+    law, cohesion, inertial, _ = medium_parameters(medium, inertia=inertia)
+    pad = leg.footpad
+    size = float(pad.size())
+    speed = float(np.linalg.norm(velocity))
+    froude = froude_number(speed, g, size) if size > 0 else float("inf")
+    if not inertia:
+        _warn_froude(speed, g, size, stacklevel=2)
+    reference_speed = max(speed, np.sqrt(g * size))
+    ground = _Ground(
+        pad, law, surface_height=surface_height, cohesion=cohesion, inertia=inertial,
+        noise_floor=1e-9 * reference_speed,
+    )  # fmt: skip
+    start = np.array([0.0, 0.0, surface_height - float(pad.lowest_height())])
+    state = np.concatenate([start, velocity])
+    pieces_t, pieces_state, pieces_force = [], [], []
+    t, stroke_used, crush_force, stopped = 0.0, 0.0, leg.crush_force, False
+    while True:
+        times, states, event = _integrate(
+            ground, leg.mass, g, state, t, max_time - t, crush_force, rtol
+        )
+        pieces_t.append(times)
+        pieces_state.append(states)
+        pieces_force.append(ground.history_forces(states[:, :3], states[:, 3:]))
+        t, state = times[-1], states[-1].copy()
+        if event == "stop":
+            stopped = True
+            break
+        if event is None:
+            break
+        # crushing: the pad is held; the mass decelerates at crush_force / m - g
+        deceleration = crush_force / leg.mass - g
+        approach = -state[5]  # downward speed of the mass, > 0
+        remaining = leg.stroke - stroke_used
+        halts = deceleration > 0 and approach**2 / (2 * deceleration) <= remaining
+        if halts:
+            duration = approach / deceleration
+            crushed = approach**2 / (2 * deceleration)
+        else:  # the stroke is used up first: approach tau - a tau^2 / 2 = remaining
+            root = np.sqrt(approach**2 - 2 * deceleration * remaining)
+            duration = (
+                remaining / approach if deceleration == 0 else (approach - root) / deceleration
+            )
+            crushed = remaining
+        if t + duration > max_time:
+            break
+        tau = np.linspace(0.0, duration, _SAMPLES // 4)
+        crush_states = np.repeat(state[None, :], len(tau), axis=0)
+        crush_states[:, 5] = -(approach - deceleration * tau)
+        pieces_t.append(t + tau)
+        pieces_state.append(crush_states)
+        pieces_force.append(np.tile([0.0, 0.0, crush_force], (len(tau), 1)))
+        stroke_used += crushed
+        t, state = t + duration, crush_states[-1].copy()
+        if halts:
+            state[5] = 0.0
+            pieces_state[-1][-1, 5] = 0.0
+            stopped = True
+            break
+        crush_force = None  # stroke used up: rigid from here on
+    times = np.concatenate(pieces_t)
+    states = np.concatenate(pieces_state)
+    forces = np.concatenate(pieces_force)
+    depths = surface_height - (states[:, 2] + float(pad.lowest_height()))
+    net_up = forces[:, 2] / leg.mass - g
+    return Touchdown(
+        sinkage=float(depths[-1]),
+        peak_force=float(np.linalg.norm(forces, axis=1).max()),
+        peak_deceleration=float(net_up.max()),
+        stop_time=float(times[-1]),
+        stopped=stopped,
+        stroke_used=float(stroke_used),
+        final_velocity=states[-1, 3:],
+        froude=froude,
+        gravity=g,
+        inertia=bool(inertia),
+        times=times,
+        positions=states[:, :3],
+        velocities=states[:, 3:],
+        depths=depths,
+        forces=forces,
+    )
