@@ -70,9 +70,9 @@ def test_flat_plate_with_inertia_energy_solution():
 def test_sinkage_independent_of_g_and_time_scales_as_g_to_minus_half():
     # Altshuler et al. 2014 (literature.md section 5): alpha proportional to g, v0 = 0
     m = 50.0
-    results = {name: touchdown(LanderLeg(mass=m, footpad=PAD), GENERIC, velocity=[0, 0, 0],
-                               gravity=name)  # fmt: skip
-               for name in ("earth", "mars", "moon", "enceladus")}  # fmt: skip
+    leg = LanderLeg(mass=m, footpad=PAD)
+    names = ("earth", "mars", "moon", "enceladus")
+    results = {name: touchdown(leg, GENERIC, velocity=[0, 0, 0], gravity=name) for name in names}
     k_earth = _k(GENERIC, 9.81)
     for name, result in results.items():
         g = SURFACE_GRAVITY[name]
