@@ -1,0 +1,393 @@
+"""``terradyn land``: touchdown of a lander leg; ``--compare`` for several pads."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from terradyn import geometry, geometry3d, materials
+from terradyn.cli.main import CommandError
+from terradyn.conventions import CM
+from terradyn.dynamics import LanderLeg, touchdown
+from terradyn.gravity import surface_gravity
+from terradyn.io.atomic import write_text_atomic
+
+PADS = ("disk", "sphere", "cone", "box", "mesh", "profile")
+PROFILE_MODES = ("revolve", "extrude")
+HISTORY_COLUMNS = (
+    "time_s",
+    "x_m",
+    "y_m",
+    "z_m",
+    "vx_m_s",
+    "vy_m_s",
+    "vz_m_s",
+    "depth_m",
+    "fx_N",
+    "fy_N",
+    "fz_N",
+)
+TABLE_COLUMNS = (
+    "pad",
+    "gravity_m_s2",
+    "speed_m_s",
+    "sinkage_m",
+    "peak_force_N",
+    "peak_deceleration_m_s2",
+    "stop_time_s",
+    "stopped",
+)
+
+
+def _numbers(text):
+    try:
+        values = [float(item) for item in text.split(",") if item.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated numbers, got {text!r}"
+        ) from None
+    if not values:
+        raise argparse.ArgumentTypeError("expected at least one number")
+    return values
+
+
+def register(subparsers):
+    parser = subparsers.add_parser(
+        "land",
+        help="touchdown of a lander leg on granular ground (RFT, 3D)",
+        description="Integrate a lander leg's touchdown until it stops sinking and report "
+        "sinkage, peak force and stopping time.  With --compare, run several footpads at "
+        "several gravities and speeds.",
+    )
+    pad = parser.add_argument_group("footpad")
+    pad.add_argument("--pad", choices=PADS, default="disk", help="footpad shape (default disk)")
+    pad.add_argument("--diameter-cm", type=float, help="disk, sphere or cone base diameter")
+    pad.add_argument("--thickness-cm", type=float, default=1.0, help="disk thickness (1)")
+    pad.add_argument("--height-cm", type=float, help="cone or box height")
+    pad.add_argument("--length-cm", type=float, help="box length (x)")
+    pad.add_argument("--width-cm", type=float, help="box width (y)")
+    pad.add_argument("--mesh", type=Path, help="mesh file (STL, OBJ, PLY) for --pad mesh")
+    pad.add_argument("--mesh-unit", choices=("m", "cm", "mm"), default="m")
+    pad.add_argument(
+        "--profile-csv",
+        type=Path,
+        action="append",
+        help="2D outline CSV (x_cm,z_cm) for --pad profile; repeat with --compare",
+    )
+    pad.add_argument(
+        "--profile-mode",
+        choices=PROFILE_MODES,
+        default="revolve",
+        help="revolve the profile about x = 0 or extrude it (default revolve)",
+    )
+    pad.add_argument(
+        "--extrude-width-cm", type=float, help="prism width for --profile-mode extrude"
+    )
+    leg = parser.add_argument_group("leg and touchdown")
+    leg.add_argument("--mass-kg", type=float, required=True, help="mass carried by the leg")
+    leg.add_argument("--speed-m-s", type=float, default=1.0, help="touchdown speed (1)")
+    leg.add_argument(
+        "--angle-deg",
+        type=float,
+        default=0.0,
+        help="angle of the velocity from the downward vertical, toward +x (0)",
+    )
+    leg.add_argument(
+        "--gravity",
+        default="earth",
+        help="earth, mars, moon, titan, europa, enceladus or a value in m/s^2",
+    )
+    leg.add_argument(
+        "--crush-force-N", dest="crush_force_n", type=float, help="crushable stroke yield force"
+    )
+    leg.add_argument("--stroke-cm", type=float, default=0.0, help="crushable stroke length")
+    medium = parser.add_argument_group("medium")
+    medium.add_argument(
+        "--material",
+        default="li2013-generic",
+        help="built-in material name or a material JSON file",
+    )
+    medium.add_argument(
+        "--inertia",
+        action=argparse.BooleanOptionalAction,
+        default=False,
+        help="add the dynamic-RFT inertial term (default --no-inertia)",
+    )
+    medium.add_argument("--density-kg-m3", type=float, help="bulk density (for --inertia)")
+    medium.add_argument("--inertia-coefficient", type=float, help="lambda (for --inertia)")
+    out = parser.add_argument_group("output")
+    out.add_argument("--json", action="store_true", help="print one JSON object")
+    out.add_argument("--history-csv", type=Path, help="write the histories as CSV")
+    out.add_argument("--figure", type=Path, help="write a figure (png, pdf, svg)")
+    compare = parser.add_argument_group("comparison (--compare)")
+    compare.add_argument(
+        "--compare", action="store_true", help="run every footpad at every gravity and speed"
+    )
+    compare.add_argument("--diameters-cm", type=_numbers, help="disk diameters, e.g. 10,20,30")
+    compare.add_argument(
+        "--gravities",
+        default="earth,mars,moon",
+        help="comma-separated names or values (earth,mars,moon)",
+    )
+    compare.add_argument("--speeds-m-s", type=_numbers, help="comma-separated speeds")
+    compare.add_argument("--table-csv", type=Path, help="write the comparison table as CSV")
+    parser.set_defaults(handler=run)
+
+
+def _need(args, *names):
+    for name in names:
+        value = getattr(args, name)
+        option = "--" + name.replace("_", "-")
+        if value is None:
+            raise CommandError(f"{option}: required for --pad {args.pad}")
+        if not np.isfinite(value) or value <= 0:
+            raise CommandError(f"{option}: expected a positive number, got {value}")
+    return [getattr(args, name) * CM for name in names]
+
+
+def _profile_pad(path, args):
+    from terradyn.io.profile_csv import read_profile_points
+
+    points = read_profile_points(path)
+    if args.profile_mode == "revolve":
+        outline = geometry.outline(points, width=1.0, n_elements=96)
+        return geometry3d.revolve(outline, n_around=48)
+    (width,) = _need(args, "extrude_width_cm")
+    return geometry3d.extrude(geometry.outline(points, width=width, n_elements=96), n_width=4)
+
+
+def _pad(args):
+    if args.pad == "disk":
+        (diameter,) = _need(args, "diameter_cm")
+        thickness = args.thickness_cm * CM
+        if not thickness > 0:
+            raise CommandError(
+                f"--thickness-cm: expected a positive number, got {args.thickness_cm}"
+            )
+        return geometry3d.disk(
+            diameter=diameter, thickness=thickness
+        ), f"disk {args.diameter_cm:g} cm"
+    if args.pad == "sphere":
+        (diameter,) = _need(args, "diameter_cm")
+        return geometry3d.sphere(radius=diameter / 2), f"sphere {args.diameter_cm:g} cm"
+    if args.pad == "cone":
+        diameter, height = _need(args, "diameter_cm", "height_cm")
+        return geometry3d.cone(radius=diameter / 2, height=height), f"cone {args.diameter_cm:g} cm"
+    if args.pad == "box":
+        length, width, height = _need(args, "length_cm", "width_cm", "height_cm")
+        return geometry3d.box(length=length, width=width, height=height), "box"
+    if args.pad == "mesh":
+        if args.mesh is None:
+            raise CommandError("--mesh: required for --pad mesh")
+        from terradyn.io.mesh_file import read_mesh
+
+        return read_mesh(args.mesh, length_unit=args.mesh_unit), args.mesh.name
+    if not args.profile_csv:
+        raise CommandError("--profile-csv: required for --pad profile")
+    if len(args.profile_csv) > 1:
+        raise CommandError("--profile-csv: give one profile (several only with --compare)")
+    path = args.profile_csv[0]
+    return _profile_pad(path, args), f"{path.stem} ({args.profile_mode})"
+
+
+def _material(args):
+    if args.material in materials.names():
+        material = materials.get(args.material)
+    elif args.material.endswith(".json"):
+        material = materials.load(args.material)
+    else:
+        raise CommandError(
+            f"--material: unknown material {args.material!r}; expected one of "
+            f"{list(materials.names())} or a .json file"
+        )
+    import dataclasses
+
+    changes = {}
+    if args.density_kg_m3 is not None:
+        changes["density"] = args.density_kg_m3
+    if args.inertia_coefficient is not None:
+        changes["inertia_coefficient"] = args.inertia_coefficient
+    material = dataclasses.replace(material, **changes) if changes else material
+    if args.inertia:
+        for field, option in (("density", "--density-kg-m3"),
+                              ("inertia_coefficient", "--inertia-coefficient")):  # fmt: skip
+            if getattr(material, field) is None:
+                raise CommandError(
+                    f"{option}: --inertia needs the {field.replace('_', ' ')}; material "
+                    f"{material.name!r} has none"
+                )
+    return material
+
+
+def _velocity(speed, angle_deg):
+    if not np.isfinite(speed) or speed < 0:
+        raise CommandError(f"--speed-m-s: expected a speed >= 0, got {speed}")
+    if not np.isfinite(angle_deg) or not -90 < angle_deg < 90:
+        raise CommandError(f"--angle-deg: expected an angle in (-90, 90) degrees, got {angle_deg}")
+    angle = np.radians(angle_deg)
+    return np.array([speed * np.sin(angle), 0.0, -speed * np.cos(angle)])
+
+
+def _leg(args, pad):
+    crush = args.crush_force_n
+    stroke = args.stroke_cm * CM
+    return LanderLeg(mass=args.mass_kg, footpad=pad, crush_force=crush, stroke=stroke)
+
+
+def _land(args, pad, material, gravity, speed, caught):
+    with warnings.catch_warnings(record=True) as records:
+        warnings.simplefilter("always")
+        result = touchdown(
+            _leg(args, pad),
+            material,
+            velocity=_velocity(speed, args.angle_deg),
+            gravity=gravity,
+            inertia=args.inertia,
+        )
+    caught.extend(str(record.message) for record in records)
+    return result
+
+
+def _write_history(path, result):
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(HISTORY_COLUMNS)
+    table = np.column_stack(
+        [result.times, result.positions, result.velocities, result.depths, result.forces]
+    )
+    writer.writerows([[repr(float(value)) for value in row] for row in table])
+    write_text_atomic(path, buffer.getvalue())
+
+
+def _report_warnings(caught):
+    import sys
+
+    for message in dict.fromkeys(caught):
+        print(f"terradyn: warning: {message}", file=sys.stderr)
+
+
+def run(args):
+    if args.compare:
+        return _run_compare(args)
+    for option in ("diameters_cm", "speeds_m_s", "table_csv"):
+        if getattr(args, option) is not None:
+            flag = "--" + option.replace("_", "-")
+            raise CommandError(f"{flag}: only with --compare")
+    pad, label = _pad(args)
+    material = _material(args)
+    gravity = surface_gravity(args.gravity)
+    caught = []
+    result = _land(args, pad, material, gravity, args.speed_m_s, caught)
+    if args.history_csv is not None:
+        _write_history(args.history_csv, result)
+    if args.figure is not None:
+        from terradyn.plotting.landing import plot_touchdown, save_figure
+
+        save_figure(plot_touchdown(result), args.figure)
+    summary = result.summary()
+    summary.update(
+        pad=label,
+        mass_kg=args.mass_kg,
+        speed_m_s=args.speed_m_s,
+        angle_deg=args.angle_deg,
+        material=material.name,
+        warnings=list(dict.fromkeys(caught)),
+    )
+    _report_warnings(caught)
+    if args.json:
+        print(json.dumps(summary, allow_nan=False))
+        return 0
+    print(f"pad            {label}")
+    print(
+        f"material       {material.name} at g = {result.gravity:g} m/s^2"
+        f" ({'with' if result.inertia else 'no'} inertial term)"
+    )
+    print(f"sinkage        {result.sinkage * 100:.3f} cm")
+    print(f"peak force     {result.peak_force:.4g} N")
+    print(f"peak decel.    {result.peak_deceleration:.4g} m/s^2")
+    print(f"stop time      {result.stop_time:.4g} s" + ("" if result.stopped else " (not stopped)"))
+    if args.crush_force_n is not None:
+        print(f"stroke used    {result.stroke_used * 100:.3f} cm")
+    print(f"Froude number  {result.froude:.3g}")
+    return 0
+
+
+def _run_compare(args):
+    pads = []
+    for diameter in args.diameters_cm or []:
+        if not np.isfinite(diameter) or diameter <= 0:
+            raise CommandError(f"--diameters-cm: expected positive diameters, got {diameter}")
+        pads.append(
+            (
+                geometry3d.disk(diameter=diameter * CM, thickness=args.thickness_cm * CM),
+                f"disk {diameter:g} cm",
+            )
+        )
+    for path in args.profile_csv or []:
+        pads.append((_profile_pad(path, args), f"{path.stem} ({args.profile_mode})"))
+    if not pads:
+        raise CommandError("--compare: give footpads with --diameters-cm and/or --profile-csv")
+    gravities = [
+        (name.strip(), surface_gravity(name)) for name in args.gravities.split(",") if name.strip()
+    ]
+    if not gravities:
+        raise CommandError("--gravities: expected at least one name or value")
+    speeds = args.speeds_m_s or [args.speed_m_s]
+    material = _material(args)
+    from tqdm import tqdm
+
+    rows, caught = [], []
+    jobs = [(p, g, s) for p in pads for g in gravities for s in speeds]
+    for (pad, label), (_, g), speed in tqdm(jobs, desc="touchdowns", disable=None):
+        result = _land(args, pad, material, g, speed, caught)
+        rows.append(
+            {
+                "pad": label,
+                "gravity_m_s2": g,
+                "speed_m_s": speed,
+                "sinkage_m": result.sinkage,
+                "peak_force_N": result.peak_force,
+                "peak_deceleration_m_s2": result.peak_deceleration,
+                "stop_time_s": result.stop_time,
+                "stopped": result.stopped,
+            }
+        )
+    if args.table_csv is not None:
+        buffer = io.StringIO()
+        writer = csv.DictWriter(buffer, fieldnames=TABLE_COLUMNS, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+        write_text_atomic(args.table_csv, buffer.getvalue())
+    if args.figure is not None:
+        from terradyn.plotting.landing import plot_sinkage_comparison, save_figure
+
+        save_figure(plot_sinkage_comparison(rows), args.figure)
+    _report_warnings(caught)
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "rows": rows,
+                    "material": material.name,
+                    "mass_kg": args.mass_kg,
+                    "warnings": list(dict.fromkeys(caught)),
+                },
+                allow_nan=False,
+            )
+        )
+        return 0
+    width = max(len(row["pad"]) for row in rows)
+    print(f"{'pad':{width}s}  g [m/s^2]  v [m/s]  sinkage [cm]  peak force [N]  stop [s]")
+    for row in rows:
+        print(
+            f"{row['pad']:{width}s}  {row['gravity_m_s2']:9.3g}  {row['speed_m_s']:7.3g}  "
+            f"{row['sinkage_m'] * 100:12.3f}  {row['peak_force_N']:14.4g}  "
+            f"{row['stop_time_s']:8.4g}"
+        )
+    return 0
