@@ -18,7 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from terradyn.forces3d import element_stresses_3d, resultants_3d
+from terradyn.conventions import PARALLEL_TOLERANCE
+from terradyn.forces3d import element_stresses_3d, resultants_3d, vertical_scale
 from terradyn.geometry3d.elements import Elements3D
 from terradyn.kinematics3d import Motion3D, point_velocities_3d
 from terradyn.laws.projection import as_law3d
@@ -38,7 +39,7 @@ __all__ = [
 INERTIAL_FROUDE = 1.5
 
 #: element-steps evaluated per chunk in :func:`simulate_3d`
-CHUNK_ELEMENTS = 1 << 18
+CHUNK_ELEMENTS = 1 << 16
 
 
 class InertiaWarning(UserWarning):
@@ -138,9 +139,18 @@ def _warn_froude(speed, gravity, length, stacklevel=3):
 
 
 def body_force(
-    body, law, position, velocity, *, orientation=None, angular_velocity=(0.0, 0.0, 0.0),
-    surface_height=0.0, cohesion=0.0, inertia=0.0, moment_point=None,
-):  # fmt: skip
+    body,
+    law,
+    position,
+    velocity,
+    *,
+    orientation=None,
+    angular_velocity=(0.0, 0.0, 0.0),
+    surface_height=0.0,
+    cohesion=0.0,
+    inertia=0.0,
+    moment_point=None,
+):
     """Force and moment on a body in one state; trusts its inputs.
 
     Parameters
@@ -174,11 +184,132 @@ def body_force(
     velocities = point_velocities_3d(velocity, angular_velocity, offsets)
     centres = offsets + position
     stresses, _ = element_stresses_3d(
-        normals, velocities, surface_height - centres[:, 2], law,
-        closed=body.closed, cohesion=cohesion, inertia=inertia,
-    )  # fmt: skip
+        normals,
+        velocities,
+        surface_height - centres[:, 2],
+        law,
+        closed=body.closed,
+        cohesion=cohesion,
+        inertia=inertia,
+    )
     point = position if moment_point is None else np.asarray(moment_point, dtype=float)
     return resultants_3d(stresses, body.areas, centres, point)
+
+
+def _per_step_sums(columns, step, steps):
+    """Sums of ``columns`` (c, m) over runs of the sorted ``step`` -> (steps, c)."""
+    out = np.zeros((steps, columns.shape[0]))
+    if step.size:
+        starts = np.flatnonzero(np.r_[True, step[1:] != step[:-1]])
+        out[step[starts]] = np.add.reduceat(columns, starts, axis=1).T
+    return out
+
+
+class _Screen:
+    """The (steps x elements) kernel of :func:`simulate_3d`.
+
+    For a rigid motion, ``n . v``, ``|v|^2`` and the height of every element
+    are bilinear in body-frame element data and per-step vectors (with
+    ``V = R^T v``, ``W = R^T omega``: ``n . v = n_b . V + (r_b x n_b) . W``),
+    so they come from matrix products for all elements at once.  The law,
+    the inertial term and the resultants are then evaluated only on the
+    leading, submerged elements.
+    """
+
+    def __init__(self, body):
+        self.body = body
+        r, nb = body.centres, body.normals
+        self.closed = body.closed
+        self.n = body.count
+        self.dot_rows = np.vstack([nb.T, np.cross(r, nb).T])  # (6, n)
+        pairs = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
+        outer = np.array([r[:, i] * r[:, j] for i, j in pairs])
+        self.speed_rows = np.vstack([np.ones(self.n), r.T, (r * r).sum(axis=1), outer])  # (11, n)
+        self.pairs = pairs
+        self.normals_t = np.ascontiguousarray(nb.T)  # (3, n)
+        self.centres_t = np.ascontiguousarray(r.T)
+        self.centres_one = np.vstack([r.T, np.ones(self.n)])  # (4, n)
+        self.valid = body.areas > 0
+
+    def chunk(
+        self,
+        matrices,
+        positions,
+        velocities,
+        omegas,
+        law,
+        *,
+        surface_height,
+        cohesion,
+        inertia,
+        point,
+        return_stresses,
+    ):
+        n, kc = self.n, len(matrices)
+        V = np.einsum("kji,kj->ki", matrices, velocities)  # body-frame velocity
+        W = np.einsum("kji,kj->ki", matrices, omegas)
+        dot = np.hstack([V, W]) @ self.dot_rows  # (kc, n): n . v
+        cross = np.cross(V, W)
+        ww = [W[:, i] * W[:, j] * (1.0 if i == j else 2.0) for i, j in self.pairs]
+        speed_coefficients = np.column_stack(
+            [(V * V).sum(axis=1), 2 * cross, (W * W).sum(axis=1), -np.column_stack(ww)]
+        )
+        speed2 = np.maximum(speed_coefficients @ self.speed_rows, 0.0)
+        # fixed-frame offsets and normals, (kc, 3, n)
+        offsets = (matrices.reshape(-1, 3) @ self.centres_t).reshape(kc, 3, n)
+        heights = offsets[:, 2, :] + positions[:, 2:3]
+        depths = surface_height - heights
+        if self.closed:
+            lead = (dot > 0) & (dot * dot > (PARALLEL_TOLERANCE**2) * speed2)
+        else:
+            lead = speed2 > 0
+        flat = np.flatnonzero(lead & (depths > 0) & self.valid)
+        step, elem = np.divmod(flat, n)
+        base = step * (3 * n) + elem
+        normals_full = (matrices.reshape(-1, 3) @ self.normals_t).reshape(kc, 3, n)
+        nx, ny, nz = (np.take(normals_full, base + c * n) for c in range(3))
+        ox, oy, oz = (np.take(offsets, base + c * n) for c in range(3))
+        # v = v0 + omega x (R r_b) = [Omega R | v0] [r_b; 1], one product for all elements
+        spin = np.zeros((kc, 3, 3))
+        spin[:, 0, 1], spin[:, 0, 2], spin[:, 1, 2] = -omegas[:, 2], omegas[:, 1], -omegas[:, 0]
+        spin -= spin.transpose(0, 2, 1)
+        motion = np.concatenate([spin @ matrices, velocities[:, :, None]], axis=2)
+        velocities_full = (motion.reshape(-1, 4) @ self.centres_one).reshape(kc, 3, n)
+        vx, vy, vz = (np.take(velocities_full, base + c * n) for c in range(3))
+        normal_speed = np.take(dot, flat)
+        if not self.closed:
+            facing = np.where(normal_speed < 0, -1.0, 1.0)
+            nx, ny, nz, normal_speed = nx * facing, ny * facing, nz * facing, normal_speed * facing
+        speed = np.sqrt(np.take(speed2, flat))
+        depth = np.take(depths, flat)
+        if cohesion:
+            depth = depth + cohesion / vertical_scale(law)
+        if hasattr(law, "stress_components"):
+            sx, sy, sz = law.stress_components(nx, ny, nz, vx / speed, vy / speed, vz / speed)
+        else:
+            normals = np.stack([nx, ny, nz], axis=-1)
+            directions = np.stack([vx, vy, vz], axis=-1) / speed[:, None]
+            per_depth = law.stress_per_depth(normals, directions)
+            sx, sy, sz = per_depth[:, 0], per_depth[:, 1], per_depth[:, 2]
+        sx, sy, sz = sx * depth, sy * depth, sz * depth
+        if inertia:
+            push = inertia * normal_speed**2
+            sx, sy, sz = sx - push * nx, sy - push * ny, sz - push * nz
+        areas = self.body.areas[elem]
+        fx, fy, fz = sx * areas, sy * areas, sz * areas
+        lever = np.einsum("kij,j->ki", matrices, point)
+        rx, ry, rz = ox - lever[step, 0], oy - lever[step, 1], oz - lever[step, 2]
+        columns = np.stack([fx, fy, fz, ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx])
+        sums = _per_step_sums(columns, step, kc)
+        force, moment = sums[:, :3], sums[:, 3:]
+        area = np.einsum("kn,n->k", depths > 0, self.body.areas)
+        lowest = np.min(np.where(self.valid, heights, np.inf), axis=-1)
+        stresses = None
+        if return_stresses:
+            stresses = np.zeros((kc * n, 3))
+            stresses[flat] = np.stack([sx, sy, sz], axis=-1)
+            stresses = stresses.reshape(kc, n, 3)
+        return force, moment, area, lowest, lead, stresses
 
 
 def simulate_3d(
@@ -252,28 +383,25 @@ def simulate_3d(
     force, moment = np.empty((k, 3)), np.empty((k, 3))
     area, lowest = np.empty(k), np.empty(k)
     leading = np.empty((k, n), dtype=bool)
-    stresses_out = np.empty((k, n, 3)) if return_stresses else None
+    stresses_out = np.zeros((k, n, 3)) if return_stresses else None
+    screen = _Screen(body)
     matrices = motion.orientations.as_matrix()  # (k, 3, 3)
     rows = max(1, CHUNK_ELEMENTS // max(1, n))
-    valid = body.areas > 0
     for first in range(0, k, rows):
         part = slice(first, min(k, first + rows))
-        rotation = matrices[part]
-        offsets = np.einsum("kij,nj->kni", rotation, body.centres)
-        normals = np.einsum("kij,nj->kni", rotation, body.normals)
-        centres = offsets + motion.positions[part, None, :]
-        velocities = point_velocities_3d(
-            motion.velocities[part], motion.angular_velocities[part], offsets
+        out = screen.chunk(
+            matrices[part],
+            motion.positions[part],
+            motion.velocities[part],
+            motion.angular_velocities[part],
+            law3d,
+            surface_height=surface_height,
+            cohesion=cohesion,
+            inertia=inertial,
+            point=point,
+            return_stresses=return_stresses,
         )
-        depths = surface_height - centres[..., 2]
-        stresses, leading[part] = element_stresses_3d(
-            normals, velocities, depths, law3d,
-            closed=body.closed, cohesion=cohesion, inertia=inertial,
-        )  # fmt: skip
-        lever_point = np.einsum("kij,j->ki", rotation, point)
-        force[part], moment[part] = resultants_3d(stresses, body.areas, offsets, lever_point)
-        area[part] = np.sum(body.areas * (depths > 0), axis=-1)
-        lowest[part] = np.min(np.where(valid, centres[..., 2], np.inf), axis=-1)
+        force[part], moment[part], area[part], lowest[part], leading[part], stresses = out
         if return_stresses:
             stresses_out[part] = stresses
     return ForceHistory3D(surface_height - lowest, force, moment, area, leading, stresses_out)

@@ -103,15 +103,28 @@ def basis(x1, x2, x3):
     -------
     numpy.ndarray, shape (..., 20)
     """
+    return np.moveaxis(_basis_rows(x1, x2, x3), 0, -1)
+
+
+def _basis_rows(x1, x2, x3):
+    """The basis as 20 contiguous rows, shape (20, ...), written in place."""
     x1, x2, x3 = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (x1, x2, x3)))
-    return np.stack(
-        [
-            np.ones_like(x1), x1, x2, x3, x1**2, x2**2, x3**2, x1 * x2, x2 * x3, x3 * x1,
-            x1**3, x2**3, x3**3, x1 * x2**2, x2 * x1**2, x2 * x3**2, x3 * x2**2, x3 * x1**2,
-            x1 * x3**2, x1 * x2 * x3,
-        ],
-        axis=-1,
-    )  # fmt: skip
+    shape = x1.shape
+    x1, x2, x3 = x1.reshape(-1), x2.reshape(-1), x3.reshape(-1)
+    rows = np.empty((20, x1.size))
+    rows[0] = 1.0
+    rows[1], rows[2], rows[3] = x1, x2, x3
+    mul = np.multiply
+    for index, (a, b) in enumerate(
+        [(1, 1), (2, 2), (3, 3), (1, 2), (2, 3), (3, 1)], start=4
+    ):  # x1^2, x2^2, x3^2, x1x2, x2x3, x3x1
+        mul(rows[a], rows[b], out=rows[index])
+    for index, (a, b) in enumerate(
+        [(4, 1), (5, 2), (6, 3), (5, 1), (4, 2), (6, 2), (5, 3), (4, 3), (6, 1), (7, 3)],
+        start=10,
+    ):  # x1^3, x2^3, x3^3, x1x2^2, x2x1^2, x2x3^2, x3x2^2, x3x1^2, x1x3^2, x1x2x3
+        mul(rows[a], rows[b], out=rows[index])
+    return rows.reshape(20, *shape)
 
 
 def local_alpha(attack_angle, intrusion_angle, rotation_angle, *, coefficients=None):
@@ -299,15 +312,26 @@ class RFT3DLaw:
         n, v = np.broadcast_arrays(
             np.asarray(normals, dtype=float), np.asarray(directions, dtype=float)
         )
+        parts = (n[..., 0], n[..., 1], n[..., 2], v[..., 0], v[..., 1], v[..., 2])
+        return np.stack(self.stress_components(*parts), axis=-1)
+
+    def stress_components(self, nx, ny, nz, vx, vy, vz):
+        """:meth:`stress_per_depth` on component arrays (the fast path of
+        :func:`terradyn.simulate3d.simulate_3d`); returns ``(sx, sy, sz)``."""
         # the plate's lower normal (see the module notes on upward faces)
-        n = np.where(n[..., 2:3] > VERTICAL_TOLERANCE, -n, n)
-        x3 = np.sum(n * v, axis=-1)
-        f = basis(-v[..., 2], -n[..., 2], x3) @ self.coefficients.T  # (..., 3)
-        alpha = f[..., 0:1] * n + f[..., 1:2] * v
-        alpha[..., 2] -= f[..., 2]
+        sign = np.where(nz > VERTICAL_TOLERANCE, -1.0, 1.0)
+        nx, ny, nz = nx * sign, ny * sign, nz * sign
+        x3 = nx * vx + ny * vy + nz * vz
+        rows = _basis_rows(-vz, -nz, x3)  # (20, ...)
+        # einsum's own loop (not BLAS): a 3 x 20 product does not gain from threads
+        f1, f2, f3 = np.einsum("ij,j...->i...", self.coefficients * self.scale, rows)
+        sx, sy, sz = f1 * nx + f2 * vx, f1 * ny + f2 * vy, f1 * nz + f2 * vz - f3
         if self.surface_friction is not None:
-            alpha = friction_cap(alpha, n, self.surface_friction)
-        return alpha * self.scale
+            capped = friction_cap(
+                np.stack([sx, sy, sz], -1), np.stack([nx, ny, nz], -1), self.surface_friction
+            )
+            sx, sy, sz = capped[..., 0], capped[..., 1], capped[..., 2]
+        return sx, sy, sz
 
     def alpha(self, attack_angle, intrusion_angle):
         """The law restricted to the x-z plane, as a 2D law in Li's angles.
