@@ -10,18 +10,13 @@ Quick start
 47.5
 """
 
-from terradyn import (
-    conventions,
-    forces3d,
-    geometry,
-    geometry3d,
-    gravity,
-    kinematics,
-    kinematics3d,
-    laws,
-    materials,
-    simulate3d,
-)
+from terradyn import conventions, geometry, kinematics, laws, materials
+
+# isort: split
+# 3D bodies, laws, motion, gravity and touchdown (issue 5)
+from terradyn import dynamics, forces3d, geometry3d, gravity, kinematics3d, simulate3d
+
+# isort: split
 from terradyn.forces import element_stresses, resultants
 from terradyn.material import Material
 from terradyn.simulate import ForceHistory, force_vs_depth, simulate
