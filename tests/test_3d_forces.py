@@ -241,3 +241,18 @@ def test_friendly_layer_errors():
         translation_3d(direction=[0, 0, 0], distances=[0.0])
     with pytest.raises(ValueError, match="orientations"):
         Motion3D(np.zeros((2, 3)), Rotation.identity(3), np.zeros(3), np.zeros(3))
+
+
+def test_permuting_elements_changes_nothing_and_stresses_sum_to_the_force():
+    body = cone(radius=0.03, height=0.05, n_around=16, n_height=4)
+    order = np.random.default_rng(5).permutation(body.count)
+    shuffled = Elements3D(body.centres[order], body.normals[order], body.areas[order])
+    orientation = Rotation.from_euler("y", 0.3)
+    motion = Motion3D([[0.0, 0.0, -0.03]], orientation, [0.004, 0.001, -0.01], [0.0, 0.1, 0.0])
+    law = ProjectedLaw(GENERIC)
+    a = simulate_3d(body, law, motion, return_stresses=True)
+    b = simulate_3d(shuffled, law, motion)
+    assert b.force == pytest.approx(a.force, rel=1e-12)
+    assert b.moment == pytest.approx(a.moment, rel=1e-12, abs=1e-15)
+    total = (a.stresses[0] * body.areas[:, None]).sum(axis=0)
+    assert total == pytest.approx(a.force[0], rel=1e-12)

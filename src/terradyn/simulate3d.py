@@ -221,15 +221,18 @@ class _Screen:
         r, nb = body.centres, body.normals
         self.closed = body.closed
         self.n = body.count
-        self.dot_rows = np.vstack([nb.T, np.cross(r, nb).T])  # (6, n)
+        self.dot_rows = np.ascontiguousarray(np.vstack([nb.T, np.cross(r, nb).T]))  # (6, n)
         pairs = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
         outer = np.array([r[:, i] * r[:, j] for i, j in pairs])
-        self.speed_rows = np.vstack([np.ones(self.n), r.T, (r * r).sum(axis=1), outer])  # (11, n)
+        rows = np.vstack([np.ones(self.n), r.T, (r * r).sum(axis=1), outer])
+        self.speed_rows = np.ascontiguousarray(rows)  # (11, n)
         self.pairs = pairs
         self.normals_t = np.ascontiguousarray(nb.T)  # (3, n)
         self.centres_t = np.ascontiguousarray(r.T)
-        self.centres_one = np.vstack([r.T, np.ones(self.n)])  # (4, n)
+        # C-contiguous operands keep the matrix products on the fast BLAS path
+        self.centres_one = np.ascontiguousarray(np.vstack([r.T, np.ones(self.n)]))  # (4, n)
         self.valid = body.areas > 0
+        self.all_valid = bool(self.valid.all())
 
     def chunk(
         self,
@@ -285,7 +288,8 @@ class _Screen:
         if cohesion:
             depth = depth + cohesion / vertical_scale(law)
         if hasattr(law, "stress_components"):
-            sx, sy, sz = law.stress_components(nx, ny, nz, vx / speed, vy / speed, vz / speed)
+            inverse = 1.0 / speed
+            sx, sy, sz = law.stress_components(nx, ny, nz, vx * inverse, vy * inverse, vz * inverse)
         else:
             normals = np.stack([nx, ny, nz], axis=-1)
             directions = np.stack([vx, vy, vz], axis=-1) / speed[:, None]
@@ -295,15 +299,18 @@ class _Screen:
         if inertia:
             push = inertia * normal_speed**2
             sx, sy, sz = sx - push * nx, sy - push * ny, sz - push * nz
-        areas = self.body.areas[elem]
+        areas = np.take(self.body.areas, elem)
         fx, fy, fz = sx * areas, sy * areas, sz * areas
-        lever = np.einsum("kij,j->ki", matrices, point)
-        rx, ry, rz = ox - lever[step, 0], oy - lever[step, 1], oz - lever[step, 2]
+        if np.any(point):
+            lever = np.einsum("kij,j->ki", matrices, point)
+            rx, ry, rz = ox - lever[step, 0], oy - lever[step, 1], oz - lever[step, 2]
+        else:
+            rx, ry, rz = ox, oy, oz
         columns = np.stack([fx, fy, fz, ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx])
         sums = _per_step_sums(columns, step, kc)
         force, moment = sums[:, :3], sums[:, 3:]
         area = np.einsum("kn,n->k", depths > 0, self.body.areas)
-        lowest = np.min(np.where(self.valid, heights, np.inf), axis=-1)
+        lowest = (heights if self.all_valid else np.where(self.valid, heights, np.inf)).min(-1)
         stresses = None
         if return_stresses:
             stresses = np.zeros((kc * n, 3))
