@@ -30,13 +30,15 @@ def _plate_closed_form(m, g, k, v0):
     return sinkage, stop
 
 
-@pytest.mark.parametrize(("m", "v0", "gravity"), [(100.0, 0.5, "moon"), (30.0, 0.8, "mars"),
-                                                  (250.0, 1.0, "earth")])  # fmt: skip
+@pytest.mark.parametrize(
+    ("m", "v0", "gravity"), [(100.0, 0.5, "moon"), (30.0, 0.8, "mars"), (250.0, 1.0, "earth")]
+)
 def test_flat_plate_quasi_static_closed_form(m, v0, gravity):
     g = surface_gravity(gravity)
     k = _k(GENERIC, g)
-    result = touchdown(LanderLeg(mass=m, footpad=PAD), GENERIC, velocity=[0, 0, -v0],
-                       gravity=gravity)  # fmt: skip
+    result = touchdown(
+        LanderLeg(mass=m, footpad=PAD), GENERIC, velocity=[0, 0, -v0], gravity=gravity
+    )
     sinkage, stop = _plate_closed_form(m, g, k, v0)
     assert result.stopped
     assert result.sinkage == pytest.approx(sinkage, rel=1e-7)
@@ -47,8 +49,9 @@ def test_flat_plate_quasi_static_closed_form(m, v0, gravity):
 
 def test_flat_plate_with_inertia_energy_solution():
     m, v0, g = 80.0, 3.0, 1.62
-    material = td.Material(name="sand", law=RFT3DLaw(2.0e5), density=1600.0,
-                           inertia_coefficient=1.5)  # fmt: skip
+    material = td.Material(
+        name="sand", law=RFT3DLaw(2.0e5), density=1600.0, inertia_coefficient=1.5
+    )
     k = _k(material, g)
     c = 1.5 * 1600.0 * AREA  # lambda rho A [kg/m]
     # (m/2) du/dz = m g - k z - c u with u = w^2:  u = a + b z + C exp(-2 c z / m)
@@ -59,8 +62,9 @@ def test_flat_plate_with_inertia_energy_solution():
         return a + b * z + (v0**2 - a) * np.exp(-2 * c * z / m)
 
     expected = brentq(u, 1e-9, 10.0)
-    result = touchdown(LanderLeg(mass=m, footpad=PAD), material, velocity=[0, 0, -v0],
-                       gravity=g, inertia=True)  # fmt: skip
+    result = touchdown(
+        LanderLeg(mass=m, footpad=PAD), material, velocity=[0, 0, -v0], gravity=g, inertia=True
+    )
     assert result.sinkage == pytest.approx(expected, rel=1e-7)
     quasi = (m * g + np.sqrt((m * g) ** 2 + k * m * v0**2)) / k
     assert result.sinkage < quasi
@@ -78,8 +82,9 @@ def test_sinkage_independent_of_g_and_time_scales_as_g_to_minus_half():
         g = SURFACE_GRAVITY[name]
         # from rest: z = z_e (1 - cos wt): sinkage 2 m g / k, stop at pi / w
         assert result.sinkage == pytest.approx(2 * m * 9.81 / k_earth, rel=1e-7)
-        assert result.stop_time == pytest.approx(np.pi * np.sqrt(m / (k_earth * g / 9.81)),
-                                                 rel=1e-7)  # fmt: skip
+        assert result.stop_time == pytest.approx(
+            np.pi * np.sqrt(m / (k_earth * g / 9.81)), rel=1e-7
+        )
         ratio = result.stop_time / results["earth"].stop_time
         assert ratio == pytest.approx((g / 9.81) ** -0.5, rel=1e-7)
 
@@ -111,10 +116,12 @@ def test_crushable_stroke_force_limiter(stroke):
 
 def test_oblique_touchdown_is_mirror_symmetric():
     m = 60.0
-    a = touchdown(LanderLeg(mass=m, footpad=PAD), GENERIC, velocity=[0.2, 0.1, -0.6],
-                  gravity="moon")  # fmt: skip
-    b = touchdown(LanderLeg(mass=m, footpad=PAD), GENERIC, velocity=[0.2, -0.1, -0.6],
-                  gravity="moon")  # fmt: skip
+    a = touchdown(
+        LanderLeg(mass=m, footpad=PAD), GENERIC, velocity=[0.2, 0.1, -0.6], gravity="moon"
+    )
+    b = touchdown(
+        LanderLeg(mass=m, footpad=PAD), GENERIC, velocity=[0.2, -0.1, -0.6], gravity="moon"
+    )
     assert a.stopped and b.stopped
     assert b.sinkage == pytest.approx(a.sinkage, rel=1e-9)
     assert b.final_velocity == pytest.approx(a.final_velocity * [1, -1, 1], abs=1e-9)
@@ -123,19 +130,30 @@ def test_oblique_touchdown_is_mirror_symmetric():
 
 def test_fast_quasi_static_touchdown_warns():
     with pytest.warns(InertiaWarning, match="Fr = v\\^2/\\(g L\\) = "):
-        touchdown(LanderLeg(mass=100.0, footpad=PAD), GENERIC, velocity=[0, 0, -3.0],
-                  gravity="moon")  # fmt: skip
+        touchdown(
+            LanderLeg(mass=100.0, footpad=PAD), GENERIC, velocity=[0, 0, -3.0], gravity="moon"
+        )
 
 
 def test_gravity_presets_and_scaling():
     # literature.md section 5
-    assert SURFACE_GRAVITY == {"earth": 9.81, "mars": 3.71, "moon": 1.62, "titan": 1.35,
-                               "europa": 1.31, "enceladus": 0.113}  # fmt: skip
+    assert SURFACE_GRAVITY == {
+        "earth": 9.81,
+        "mars": 3.71,
+        "moon": 1.62,
+        "titan": 1.35,
+        "europa": 1.31,
+        "enceladus": 0.113,
+    }
     cohesive = td.Material(name="c", law=GENERIC.law, cohesion=300.0)
     moon = at_gravity(cohesive, "moon")
     assert moon.vertical_scale == pytest.approx(1e6 * 1.62 / 9.81)
     assert moon.cohesion == 300.0  # cohesion does not scale with g
     assert moon.gravity == 1.62
+    rft = td.Material(
+        name="r", law=RFT3DLaw.from_medium(bulk_density=1500.0, internal_friction=0.5)
+    )
+    assert at_gravity(rft, "mars").law.scale == pytest.approx(1500 * 3.71 * 59.75)
     with pytest.raises(ValueError, match="gravity: unknown body 'pluto'"):
         surface_gravity("pluto")
     with pytest.raises(ValueError, match="gravity"):

@@ -280,7 +280,11 @@ class RFT3DLaw:
     @classmethod
     def from_medium(cls, *, bulk_density, internal_friction, gravity=9.81, surface_friction=None):
         """The law of a medium from its bulk density [kg/m^3] and internal
-        friction [-] at ``gravity`` [m/s^2] (see :func:`medium_scale`)."""
+        friction [-] at ``gravity`` [m/s^2] (see :func:`medium_scale`).
+
+        A :class:`~terradyn.Material` holding this law should record the same
+        gravity (``Material(..., gravity=gravity)``), so that
+        :func:`terradyn.gravity.at_gravity` scales it correctly."""
         scale = medium_scale(
             bulk_density=bulk_density, internal_friction=internal_friction, gravity=gravity
         )
