@@ -266,19 +266,23 @@ class _Screen:
             lead = (dot > 0) & (dot * dot > (PARALLEL_TOLERANCE**2) * speed2)
         else:
             lead = speed2 > 0
-        flat = np.flatnonzero(lead & (depths > 0) & self.valid)
+        active = lead & (depths > 0)
+        if not self.all_valid:
+            active &= self.valid
+        flat = np.flatnonzero(active)
         step, elem = np.divmod(flat, n)
         base = step * (3 * n) + elem
+        rows = (base, base + n, base + 2 * n)  # x, y, z entries in (kc, 3, n) arrays
         normals_full = (matrices.reshape(-1, 3) @ self.normals_t).reshape(kc, 3, n)
-        nx, ny, nz = (np.take(normals_full, base + c * n) for c in range(3))
-        ox, oy, oz = (np.take(offsets, base + c * n) for c in range(3))
+        nx, ny, nz = (np.take(normals_full, index) for index in rows)
+        ox, oy, oz = (np.take(offsets, index) for index in rows)
         # v = v0 + omega x (R r_b) = [Omega R | v0] [r_b; 1], one product for all elements
         spin = np.zeros((kc, 3, 3))
         spin[:, 0, 1], spin[:, 0, 2], spin[:, 1, 2] = -omegas[:, 2], omegas[:, 1], -omegas[:, 0]
         spin -= spin.transpose(0, 2, 1)
         motion = np.concatenate([spin @ matrices, velocities[:, :, None]], axis=2)
         velocities_full = (motion.reshape(-1, 4) @ self.centres_one).reshape(kc, 3, n)
-        vx, vy, vz = (np.take(velocities_full, base + c * n) for c in range(3))
+        vx, vy, vz = (np.take(velocities_full, index) for index in rows)
         normal_speed = np.take(dot, flat)
         if not self.closed:
             facing = np.where(normal_speed < 0, -1.0, 1.0)
