@@ -72,7 +72,10 @@ def _write(tmp_path, data, *, raw=None):
 
 
 BAD_DOCUMENTS = [
-    (_document(law="li3d"), r"field 'law': unknown law 'li3d'; expected one of \['fourier2d'\]"),
+    (
+        _document(law="li3d"),
+        r"field 'law': unknown law 'li3d'; expected one of \['fourier2d', 'rft3d'\]",
+    ),
     ({k: v for k, v in _document().items() if k != "law"}, r"field 'law': unknown law None"),
     (_document(units="N/in^3"), r"field 'units': unknown unit 'N/in\^3'; expected one of"),
     ({k: v for k, v in _document().items() if k != "units"}, r"field 'units': unknown unit None"),

@@ -1,0 +1,418 @@
+"""A 3D body along a rigid motion -> force and moment history.
+
+:func:`simulate_3d` evaluates every element at every step, vectorised over
+(steps, elements) in chunks that bound memory; :func:`body_force` is the
+single-state evaluation used by time integrators
+(:mod:`terradyn.dynamics.touchdown`).
+
+A quasi-static run (``inertia=False``) at a Froude number ``Fr = v^2 / (g
+L)`` above :data:`INERTIAL_FROUDE` (about 1.5: above it inertial drag
+dominates impacts, Sunday et al. 2022) issues an :class:`InertiaWarning`
+naming the number; ``L`` is the body's size (:meth:`Elements3D.size`).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from terradyn.conventions import PARALLEL_TOLERANCE
+from terradyn.forces3d import element_stresses_3d, resultants_3d, vertical_scale
+from terradyn.geometry3d.elements import Elements3D
+from terradyn.kinematics3d import Motion3D, point_velocities_3d
+from terradyn.laws.projection import as_law3d
+from terradyn.material import EARTH_GRAVITY
+
+__all__ = [
+    "INERTIAL_FROUDE",
+    "ForceHistory3D",
+    "InertiaWarning",
+    "body_force",
+    "froude_number",
+    "medium_parameters",
+    "simulate_3d",
+]
+
+#: Froude number above which inertia dominates impacts (Sunday et al. 2022) [-]
+INERTIAL_FROUDE = 1.5
+
+#: element-steps evaluated per chunk in :func:`simulate_3d`
+CHUNK_ELEMENTS = 1 << 16
+
+
+class InertiaWarning(UserWarning):
+    """A quasi-static run in a regime where inertia dominates."""
+
+
+@dataclass(frozen=True)
+class ForceHistory3D:
+    """Forces on a 3D body along its motion.
+
+    Attributes
+    ----------
+    depth : numpy.ndarray, shape (k,)
+        Depth of the lowest element centroid below the surface [m]
+        (negative above it).
+    force : numpy.ndarray, shape (k, 3)
+        [N] in the fixed frame.
+    moment : numpy.ndarray, shape (k, 3)
+        About the moment point [N m].
+    area : numpy.ndarray, shape (k,)
+        Submerged area (centroid below the surface) [m^2].
+    leading : numpy.ndarray of bool, shape (k, n)
+    stresses : numpy.ndarray, shape (k, n, 3) or None
+        Per-element stresses [Pa], when asked for.
+    """
+
+    depth: np.ndarray
+    force: np.ndarray
+    moment: np.ndarray
+    area: np.ndarray
+    leading: np.ndarray
+    stresses: np.ndarray | None = None
+
+    def __post_init__(self):
+        for name in ("depth", "force", "moment", "area", "leading", "stresses"):
+            value = getattr(self, name)
+            if value is not None:
+                value = np.array(value)
+                value.setflags(write=False)
+                object.__setattr__(self, name, value)
+
+
+def froude_number(speed, gravity, length):
+    """``Fr = v^2 / (g L)`` [-].
+
+    Examples
+    --------
+    >>> froude_number(2.0, 1.62, 0.3)   # 4 / 0.486
+    8.23045267489712
+    """
+    return float(speed) ** 2 / (float(gravity) * float(length))
+
+
+def medium_parameters(material, *, inertia):
+    """``(law3d, cohesion [Pa], lambda rho [kg/m^3], gravity [m/s^2])`` of a
+    material or a bare law.
+
+    Raises
+    ------
+    ValueError
+        When ``inertia`` is asked for and the material has no density or
+        inertia coefficient (the message names the field).
+    """
+    law = as_law3d(material)
+    cohesion = float(getattr(material, "cohesion", 0.0) or 0.0)
+    gravity = float(getattr(material, "gravity", EARTH_GRAVITY))
+    inertial = 0.0
+    if inertia:
+        density = getattr(material, "density", None)
+        coefficient = getattr(material, "inertia_coefficient", None)
+        if density is None:
+            raise ValueError(
+                "density: the inertial term needs the material's bulk density [kg/m^3]; "
+                "set Material(density=...) or run without inertia"
+            )
+        if coefficient is None:
+            raise ValueError(
+                "inertia_coefficient: the inertial term needs lambda [-]; "
+                "set Material(inertia_coefficient=...) or run without inertia"
+            )
+        inertial = density * coefficient
+    return law, cohesion, inertial, gravity
+
+
+def _warn_froude(speed, gravity, length, stacklevel=3):
+    if length <= 0:
+        return
+    fr = froude_number(speed, gravity, length)
+    if fr > INERTIAL_FROUDE:
+        warnings.warn(
+            f"quasi-static RFT at Froude number Fr = v^2/(g L) = {fr:.3g} > "
+            f"{INERTIAL_FROUDE}: inertia dominates here (Sunday et al. 2022); "
+            "consider inertia=True",
+            InertiaWarning,
+            stacklevel=stacklevel,
+        )
+
+
+def body_force(
+    body,
+    law,
+    position,
+    velocity,
+    *,
+    orientation=None,
+    angular_velocity=(0.0, 0.0, 0.0),
+    surface_height=0.0,
+    cohesion=0.0,
+    inertia=0.0,
+    moment_point=None,
+):
+    """Force and moment on a body in one state; trusts its inputs.
+
+    Parameters
+    ----------
+    body : Elements3D
+        A single body in its own frame.
+    law : 3D stress law
+    position, velocity : array_like, shape (3,)
+        Frame origin [m] and its velocity [m/s].
+    orientation : scipy.spatial.transform.Rotation, optional
+    angular_velocity : array_like, shape (3,)
+        [rad/s], fixed frame.
+    surface_height : float
+        [m].
+    cohesion : float
+        [Pa].
+    inertia : float
+        ``lambda rho`` [kg/m^3].
+    moment_point : array_like, shape (3,), optional
+        Fixed-frame point [m]; default the frame origin.
+
+    Returns
+    -------
+    force, moment : numpy.ndarray, shape (3,)
+    """
+    offsets, normals = body.centres, body.normals
+    if orientation is not None:
+        matrix = orientation.as_matrix()
+        offsets, normals = offsets @ matrix.T, normals @ matrix.T
+    position = np.asarray(position, dtype=float)
+    velocities = point_velocities_3d(velocity, angular_velocity, offsets)
+    centres = offsets + position
+    stresses, _ = element_stresses_3d(
+        normals,
+        velocities,
+        surface_height - centres[:, 2],
+        law,
+        closed=body.closed,
+        cohesion=cohesion,
+        inertia=inertia,
+    )
+    point = position if moment_point is None else np.asarray(moment_point, dtype=float)
+    return resultants_3d(stresses, body.areas, centres, point)
+
+
+def _per_step_sums(columns, step, steps):
+    """Sums of ``columns`` (c, m) over runs of the sorted ``step`` -> (steps, c)."""
+    out = np.zeros((steps, columns.shape[0]))
+    if step.size:
+        starts = np.flatnonzero(np.r_[True, step[1:] != step[:-1]])
+        out[step[starts]] = np.add.reduceat(columns, starts, axis=1).T
+    return out
+
+
+class _Screen:
+    """The (steps x elements) kernel of :func:`simulate_3d`.
+
+    For a rigid motion, ``n . v``, ``|v|^2`` and the height of every element
+    are bilinear in body-frame element data and per-step vectors (with
+    ``V = R^T v``, ``W = R^T omega``: ``n . v = n_b . V + (r_b x n_b) . W``),
+    so they come from matrix products for all elements at once.  The law,
+    the inertial term and the resultants are then evaluated only on the
+    leading, submerged elements.
+    """
+
+    def __init__(self, body):
+        self.body = body
+        r, nb = body.centres, body.normals
+        self.closed = body.closed
+        self.n = body.count
+        self.dot_rows = np.ascontiguousarray(np.vstack([nb.T, np.cross(r, nb).T]))  # (6, n)
+        pairs = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
+        outer = np.array([r[:, i] * r[:, j] for i, j in pairs])
+        rows = np.vstack([np.ones(self.n), r.T, (r * r).sum(axis=1), outer])
+        self.speed_rows = np.ascontiguousarray(rows)  # (11, n)
+        self.pairs = pairs
+        self.normals_t = np.ascontiguousarray(nb.T)  # (3, n)
+        self.centres_t = np.ascontiguousarray(r.T)
+        # C-contiguous operands keep the matrix products on the fast BLAS path
+        self.centres_one = np.ascontiguousarray(np.vstack([r.T, np.ones(self.n)]))  # (4, n)
+        self.valid = body.areas > 0
+        self.all_valid = bool(self.valid.all())
+
+    def chunk(
+        self,
+        matrices,
+        positions,
+        velocities,
+        omegas,
+        law,
+        *,
+        surface_height,
+        cohesion,
+        inertia,
+        point,
+        return_stresses,
+    ):
+        n, kc = self.n, len(matrices)
+        V = np.einsum("kji,kj->ki", matrices, velocities)  # body-frame velocity
+        W = np.einsum("kji,kj->ki", matrices, omegas)
+        dot = np.hstack([V, W]) @ self.dot_rows  # (kc, n): n . v
+        cross = np.cross(V, W)
+        ww = [W[:, i] * W[:, j] * (1.0 if i == j else 2.0) for i, j in self.pairs]
+        speed_coefficients = np.column_stack(
+            [(V * V).sum(axis=1), 2 * cross, (W * W).sum(axis=1), -np.column_stack(ww)]
+        )
+        speed2 = np.maximum(speed_coefficients @ self.speed_rows, 0.0)
+        # fixed-frame offsets and normals, (kc, 3, n)
+        offsets = (matrices.reshape(-1, 3) @ self.centres_t).reshape(kc, 3, n)
+        heights = offsets[:, 2, :] + positions[:, 2:3]
+        depths = surface_height - heights
+        if self.closed:
+            lead = (dot > 0) & (dot * dot > (PARALLEL_TOLERANCE**2) * speed2)
+        else:
+            lead = speed2 > 0
+        active = lead & (depths > 0)
+        if not self.all_valid:
+            active &= self.valid
+        flat = np.flatnonzero(active)
+        step, elem = np.divmod(flat, n)
+        base = step * (3 * n) + elem
+        rows = (base, base + n, base + 2 * n)  # x, y, z entries in (kc, 3, n) arrays
+        normals_full = (matrices.reshape(-1, 3) @ self.normals_t).reshape(kc, 3, n)
+        nx, ny, nz = (np.take(normals_full, index) for index in rows)
+        ox, oy, oz = (np.take(offsets, index) for index in rows)
+        # v = v0 + omega x (R r_b) = [Omega R | v0] [r_b; 1], one product for all elements
+        spin = np.zeros((kc, 3, 3))
+        spin[:, 0, 1], spin[:, 0, 2], spin[:, 1, 2] = -omegas[:, 2], omegas[:, 1], -omegas[:, 0]
+        spin -= spin.transpose(0, 2, 1)
+        motion = np.concatenate([spin @ matrices, velocities[:, :, None]], axis=2)
+        velocities_full = (motion.reshape(-1, 4) @ self.centres_one).reshape(kc, 3, n)
+        vx, vy, vz = (np.take(velocities_full, index) for index in rows)
+        normal_speed = np.take(dot, flat)
+        if not self.closed:
+            facing = np.where(normal_speed < 0, -1.0, 1.0)
+            nx, ny, nz, normal_speed = nx * facing, ny * facing, nz * facing, normal_speed * facing
+        speed = np.sqrt(np.take(speed2, flat))
+        depth = np.take(depths, flat)
+        if cohesion:
+            depth = depth + cohesion / vertical_scale(law)
+        if hasattr(law, "stress_components"):
+            inverse = 1.0 / speed
+            sx, sy, sz = law.stress_components(nx, ny, nz, vx * inverse, vy * inverse, vz * inverse)
+        else:
+            normals = np.stack([nx, ny, nz], axis=-1)
+            directions = np.stack([vx, vy, vz], axis=-1) / speed[:, None]
+            per_depth = law.stress_per_depth(normals, directions)
+            sx, sy, sz = per_depth[:, 0], per_depth[:, 1], per_depth[:, 2]
+        sx, sy, sz = sx * depth, sy * depth, sz * depth
+        if inertia:
+            push = inertia * normal_speed**2
+            sx, sy, sz = sx - push * nx, sy - push * ny, sz - push * nz
+        areas = np.take(self.body.areas, elem)
+        fx, fy, fz = sx * areas, sy * areas, sz * areas
+        if np.any(point):
+            lever = np.einsum("kij,j->ki", matrices, point)
+            rx, ry, rz = ox - lever[step, 0], oy - lever[step, 1], oz - lever[step, 2]
+        else:
+            rx, ry, rz = ox, oy, oz
+        columns = np.stack([fx, fy, fz, ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx])
+        sums = _per_step_sums(columns, step, kc)
+        force, moment = sums[:, :3], sums[:, 3:]
+        area = np.einsum("kn,n->k", depths > 0, self.body.areas)
+        lowest = (heights if self.all_valid else np.where(self.valid, heights, np.inf)).min(-1)
+        stresses = None
+        if return_stresses:
+            stresses = np.zeros((kc * n, 3))
+            stresses[flat] = np.stack([sx, sy, sz], axis=-1)
+            stresses = stresses.reshape(kc, n, 3)
+        return force, moment, area, lowest, lead, stresses
+
+
+def simulate_3d(
+    body,
+    law,
+    motion,
+    *,
+    surface_height=0.0,
+    inertia=False,
+    moment_point=None,
+    return_stresses=False,
+):
+    """Forces on a 3D body along a rigid motion.
+
+    Parameters
+    ----------
+    body : Elements3D
+        A single body in its own frame.
+    law : Material, 3D law or 2D law
+        A 2D law is used through the Treers et al. (2021) projection
+        (:func:`terradyn.laws.as_law3d`).  A :class:`~terradyn.Material`
+        also supplies cohesion, density and inertia coefficient.
+    motion : Motion3D
+    surface_height : float
+        Height of the free surface [m].
+    inertia : bool
+        Add the dynamic-RFT inertial stress (needs the material's density
+        and inertia coefficient).
+    moment_point : array_like, shape (3,), optional
+        Body-frame point the moment is taken about [m] (default the frame
+        origin); it moves with the body.
+    return_stresses : bool
+        Keep per-element stresses, shape (k, n, 3).
+
+    Returns
+    -------
+    ForceHistory3D
+
+    Warns
+    -----
+    InertiaWarning
+        Quasi-static run at a Froude number above :data:`INERTIAL_FROUDE`.
+
+    Examples
+    --------
+    >>> import numpy as np, terradyn as td
+    >>> from terradyn.laws import RFT3DLaw
+    >>> pad = td.geometry3d.disk(diameter=0.1, n_around=32)
+    >>> motion = td.kinematics3d.translation_3d(direction=[0, 0, -1], distances=[0.05],
+    ...                                         speed=0.01)
+    >>> h = td.simulate3d.simulate_3d(pad, RFT3DLaw(1e6), motion)
+    >>> area = 16 * np.sin(2 * np.pi / 32) * 0.05**2         # bottom polygon [m^2]
+    >>> round(float(h.force[0, 2] / (0.875760758e6 * area * 0.05)), 9)
+    1.0
+    """
+    if not isinstance(body, Elements3D):
+        raise TypeError(f"body: expected terradyn.geometry3d.Elements3D, got {type(body).__name__}")
+    if body.batch_shape != ():
+        raise ValueError(f"body: expected a single body, got a batch of shape {body.batch_shape}")
+    if not isinstance(motion, Motion3D):
+        raise TypeError(f"motion: expected terradyn.kinematics3d.Motion3D, got {type(motion)}")
+    law3d, cohesion, inertial, gravity = medium_parameters(law, inertia=inertia)
+    if not inertia:
+        reach = np.linalg.norm(body.centres, axis=-1).max()
+        speed = np.linalg.norm(motion.velocities, axis=-1) + reach * np.linalg.norm(
+            motion.angular_velocities, axis=-1
+        )
+        _warn_froude(speed.max(), gravity, float(body.size()))
+    point = np.zeros(3) if moment_point is None else np.asarray(moment_point, dtype=float)
+    k, n = motion.steps, body.count
+    force, moment = np.empty((k, 3)), np.empty((k, 3))
+    area, lowest = np.empty(k), np.empty(k)
+    leading = np.empty((k, n), dtype=bool)
+    stresses_out = np.zeros((k, n, 3)) if return_stresses else None
+    screen = _Screen(body)
+    matrices = motion.orientations.as_matrix()  # (k, 3, 3)
+    rows = max(1, CHUNK_ELEMENTS // max(1, n))
+    for first in range(0, k, rows):
+        part = slice(first, min(k, first + rows))
+        out = screen.chunk(
+            matrices[part],
+            motion.positions[part],
+            motion.velocities[part],
+            motion.angular_velocities[part],
+            law3d,
+            surface_height=surface_height,
+            cohesion=cohesion,
+            inertia=inertial,
+            point=point,
+            return_stresses=return_stresses,
+        )
+        force[part], moment[part], area[part], lowest[part], leading[part], stresses = out
+        if return_stresses:
+            stresses_out[part] = stresses
+    return ForceHistory3D(surface_height - lowest, force, moment, area, leading, stresses_out)
