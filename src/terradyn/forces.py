@@ -19,7 +19,7 @@ from terradyn.conventions import (
     stress_direction_2d,
 )
 
-__all__ = ["element_stresses", "resultants", "stress_per_depth"]
+__all__ = ["cohesive_depth", "element_stresses", "resultants", "stress_per_depth"]
 
 
 #: elements per block: small enough for the temporaries to stay in cache
@@ -101,8 +101,10 @@ def stress_per_depth(normals, velocities, law, *, two_sided=False):
 
 
 def element_stresses(normals, velocities, depths, law, *, two_sided=False, active=None):
-    """Stress on each element: ``alpha(beta, gamma) * depth`` on leading,
-    submerged (and, if given, active) elements, zero elsewhere.
+    """Stress on each element: ``alpha(beta, gamma) * (depth + c)`` on leading,
+    submerged (and, if given, active) elements, zero elsewhere; ``c`` is the
+    material's :attr:`~terradyn.Material.cohesive_depth` (0 unless it has a
+    cohesive offset).
 
     Parameters
     ----------
@@ -137,10 +139,16 @@ def element_stresses(normals, velocities, depths, law, *, two_sided=False, activ
     """
     per_depth, leading = stress_per_depth(normals, velocities, law, two_sided=two_sided)
     depths = np.asarray(depths, dtype=float)
-    weight = depths * (depths > 0)  # NaN * False is NaN: NaN depths stay NaN
+    weight = (depths + cohesive_depth(law)) * (depths > 0)  # NaN * False is NaN: NaN stays NaN
     if active is not None:
         weight = weight * np.asarray(active)
     return per_depth * weight[..., None], leading
+
+
+def cohesive_depth(law):
+    """Extra depth [m] that a cohesive offset adds to every submerged element:
+    :attr:`terradyn.Material.cohesive_depth`, 0 for a bare law."""
+    return float(getattr(law, "cohesive_depth", 0.0))
 
 
 def resultants(stresses, areas, centres, point=(0.0, 0.0)):

@@ -114,6 +114,14 @@ class Material:
         """``alpha_z`` of a horizontal plate pushed straight down [N/m^3]."""
         return float(self.alpha(0.0, np.pi / 2)[1])
 
+    @property
+    def cohesive_depth(self):
+        """Depth whose frictional stress equals the cohesive offset [m]:
+        ``cohesion / alpha_z(0, 90 deg)``.  The core adds it to the depth of
+        every submerged leading element, so the offset acts along each
+        element's frictional stress (as in :mod:`terradyn.forces3d`)."""
+        return self.cohesion / self.vertical_scale if self.cohesion else 0.0
+
     def save(self, path):
         """Write this material as JSON (atomically); see ``docs/model.md``."""
         from terradyn.io.material_json import write_material

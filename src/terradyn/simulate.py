@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from terradyn.forces import element_stresses, resultants, stress_per_depth
+from terradyn.forces import cohesive_depth, element_stresses, resultants, stress_per_depth
 from terradyn.geometry.elements import Elements
 from terradyn.kinematics import (
     Motion,
@@ -118,7 +118,8 @@ def translation_forces(
     weights = per_depth * (body.areas * ~shaded)[..., None]  # (..., n, 2)
     heights = body.centres[..., 1] - body.lowest_height()[..., None]  # (..., n)
     immersion = depths[..., :, None] - heights[..., None, :]  # (..., k, n)
-    element_depth = np.where(immersion > 0, immersion, 0.0)
+    # a cohesive offset acts as extra depth on every submerged element
+    element_depth = np.where(immersion > 0, immersion + cohesive_depth(law), 0.0)
     force = element_depth @ weights  # (..., k, 2)
     r = body.centres - np.asarray(moment_point, dtype=float)
     lever = r[..., 0] * weights[..., 1] - r[..., 1] * weights[..., 0]  # (..., n)

@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from terradyn.forces import stress_per_depth
+from terradyn.forces import cohesive_depth, stress_per_depth
 from terradyn.geometry.elements import tangents_of
 
 __all__ = [
@@ -181,7 +181,7 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True, su
     weights = per_depth * active[..., None]  # (B, n, 2)
     if submersion is None:
         submersion = submersion_of(body, depths)
-    return submersion.force(weights), submersion.heights
+    return submersion.force(weights, offset=cohesive_depth(law)), submersion.heights
 
 
 def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
@@ -235,8 +235,10 @@ class Submersion:
         self._bins = np.concatenate([bins + q * size for q in range(4)])  # Wx, Wz, Hx, Hz
         self._shape = (batch, k + 1)
 
-    def force(self, weights):
-        """``sum_n weights[b, n] * max(0, depths[k] - heights[b, n])`` -> (B, k, 2)."""
+    def force(self, weights, *, offset=0.0):
+        """``sum_n weights[b, n] * (depths[k] - heights[b, n] + offset)`` over the
+        elements submerged at ``depths[k]`` -> (B, k, 2); ``offset`` [m] is a
+        cohesive depth (see :func:`terradyn.forces.cohesive_depth`)."""
         batch, width = self._shape
         count = self.heights.size
         values = np.empty(4 * count)
@@ -249,8 +251,8 @@ class Submersion:
         sums = np.cumsum(sums.reshape(4, batch, width), axis=2)[:, :, :-1]
         depth = self._sorted
         force = np.empty((batch, width - 1, 2))
-        np.subtract(depth * sums[0], sums[2], out=force[..., 0])
-        np.subtract(depth * sums[1], sums[3], out=force[..., 1])
+        np.subtract((depth + offset) * sums[0], sums[2], out=force[..., 0])
+        np.subtract((depth + offset) * sums[1], sums[3], out=force[..., 1])
         if self._is_sorted:
             return force
         result = np.empty_like(force)

@@ -62,7 +62,9 @@ def extrude(profile, *, n_width=1, caps=True):
     n_width = int(n_width)
     keep = profile.lengths > 0
     centres2, normals2, lengths = (
-        profile.centres[keep], profile.normals[keep], profile.lengths[keep]
+        profile.centres[keep],
+        profile.normals[keep],
+        profile.lengths[keep],
     )
     width = profile.width
     y = (np.arange(n_width) + 0.5) / n_width * width - width / 2

@@ -248,6 +248,4 @@ def box(*, length, width, height, divisions=(4, 4, 4)):
     >>> round(float(body.areas.sum()), 6)       # 2 (0.1*0.05 + 0.1*0.02 + 0.05*0.02)
     0.016
     """
-    return from_triangles(
-        *box_mesh(length=length, width=width, height=height, divisions=divisions)
-    )
+    return from_triangles(*box_mesh(length=length, width=width, height=height, divisions=divisions))

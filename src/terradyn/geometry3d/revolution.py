@@ -73,9 +73,7 @@ def revolve(profile, *, n_around=48, axis_x=0.0):
     t_high = np.where((r1 > 0) & (r2 < 0), t_axis, 1.0)
     inside = (np.maximum(r1, r2) > 0) & (t_high > t_low)
     if not inside.any():
-        raise ValueError(
-            f"profile: no part of it lies on the +x side of the axis x = {axis_x} m"
-        )
+        raise ValueError(f"profile: no part of it lies on the +x side of the axis x = {axis_x} m")
     t_low, t_high = t_low[inside], t_high[inside]
     r1, r2, z1, z2 = r1[inside], r2[inside], z1[inside], z2[inside]
     normals2 = normals2[inside]

@@ -41,9 +41,7 @@ def read_mesh_arrays(path, *, length_unit="m"):
     FileNotFoundError, ValueError, ImportError
     """
     if length_unit not in LENGTH_UNITS:
-        raise ValueError(
-            f"length_unit: expected one of {list(LENGTH_UNITS)}, got {length_unit!r}"
-        )
+        raise ValueError(f"length_unit: expected one of {list(LENGTH_UNITS)}, got {length_unit!r}")
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"mesh file {path} does not exist")
