@@ -82,13 +82,11 @@ def test_law_without_fast_path_gives_the_same_stresses():
         np.testing.assert_array_equal(fast[1], slow[1])
 
 
-@pytest.mark.parametrize("threads", [1, 2])
-def test_blocks_and_threads_change_nothing(monkeypatch, threads):
+def test_blocks_change_nothing(monkeypatch):
     law = td.materials.get("poppy-lp")
     normals, velocities = _cases(seed=4, size=5000)
     whole = forces._stress_per_depth_block(normals, velocities, law, False)
     monkeypatch.setattr(forces, "BLOCK_SIZE", 64)
-    monkeypatch.setattr(forces, "THREADS", threads)
     blocked = forces.stress_per_depth(
         normals.reshape(50, 100, 2), velocities.reshape(50, 100, 2), law
     )

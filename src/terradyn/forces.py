@@ -7,9 +7,6 @@ finite or deliberately NaN values); the friendly layer in
 
 from __future__ import annotations
 
-import os
-from concurrent.futures import ThreadPoolExecutor
-
 import numpy as np
 
 from terradyn.conventions import (
@@ -24,8 +21,6 @@ __all__ = ["cohesive_depth", "element_stresses", "resultants", "stress_per_depth
 
 #: elements per block: small enough for the temporaries to stay in cache
 BLOCK_SIZE = 1 << 14
-#: threads for large inputs (NumPy releases the GIL in its loops)
-THREADS = min(2, os.cpu_count() or 1)
 
 
 def _stress_per_depth_block(normals, velocities, law, two_sided):
@@ -48,9 +43,10 @@ def _stress_per_depth_block(normals, velocities, law, two_sided):
 def stress_per_depth(normals, velocities, law, *, two_sided=False):
     """Stress per unit depth of each element and whether it leads.
 
-    Large inputs are cut into blocks of :data:`BLOCK_SIZE` elements (so that
-    temporaries stay in cache) and the blocks shared among :data:`THREADS`
-    threads; the result does not depend on either.
+    Large inputs are cut into blocks of :data:`BLOCK_SIZE` elements, so that
+    temporaries stay in cache; the result does not depend on the block size.
+    (Threads over blocks were tried and measured: on this project's 2-core
+    machine they made the design sweep slower, so there are none.)
 
     Parameters
     ----------
@@ -83,20 +79,11 @@ def stress_per_depth(normals, velocities, law, *, two_sided=False):
     per_depth = np.empty((size, 2))
     leading = np.empty(size, dtype=bool)
 
-    def work(starts):
-        for start in starts:
-            block = slice(start, min(size, start + BLOCK_SIZE))
-            per_depth[block], leading[block] = _stress_per_depth_block(
-                flat_normals[block], flat_velocities[block], law, two_sided
-            )
-
-    starts = np.arange(0, size, BLOCK_SIZE)
-    threads = min(THREADS, len(starts))
-    if threads > 1:  # each thread takes a contiguous run of blocks
-        with ThreadPoolExecutor(max_workers=threads) as pool:
-            list(pool.map(work, np.array_split(starts, threads)))
-    else:
-        work(starts)
+    for start in range(0, size, BLOCK_SIZE):
+        block = slice(start, min(size, start + BLOCK_SIZE))
+        per_depth[block], leading[block] = _stress_per_depth_block(
+            flat_normals[block], flat_velocities[block], law, two_sided
+        )
     return per_depth.reshape((*shape, 2)), leading.reshape(shape)
 
 
