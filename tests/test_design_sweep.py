@@ -274,3 +274,35 @@ def test_core_translation_forces_batch_axis_equals_single_bodies(small_family):
         np.testing.assert_allclose(batched.area[i], alone.area, rtol=1e-12)
     kernel, _ = translation_force_curves(body, POWDER, direction, depths)
     np.testing.assert_allclose(kernel, batched.force, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_sweep_keeps_the_materials_cohesion(small_family, tmp_path, workers):
+    # a cohesive material must reach the kernel in this process and in worker processes:
+    # each row equals the core's force_vs_depth with the same Material
+    import dataclasses
+
+    cohesive = dataclasses.replace(td.materials.get("li2013-generic"), cohesion=2000.0)
+    spec = SweepSpec(small_family, cohesive, gammas=np.radians([45]), n_depths=11)
+    table = sweep(spec, output=tmp_path / "cohesive", workers=workers, chunk_size=7).table
+    fz = table.column("fz_N").to_numpy()
+    plain = (
+        sweep(
+            SweepSpec(
+                small_family,
+                td.materials.get("li2013-generic"),
+                gammas=np.radians([45]),
+                n_depths=11,
+            )
+        )
+        .table.column("fz_N")
+        .to_numpy()
+    )
+    assert np.all(fz > plain)  # cohesion adds support on every shape
+    for shape in (0, small_family.size - 1):
+        batch = small_family.elements([shape])
+        body = td.geometry.Elements(
+            batch.centres[0], batch.normals[0], batch.lengths[0], batch.width
+        )
+        alone = td.force_vs_depth(body, cohesive, gamma=np.radians(45), depths=spec.depths)
+        assert fz[shape] == pytest.approx(alone.force[-1, 1], rel=1e-12)

@@ -188,8 +188,8 @@ class SweepResult:
 
 @dataclass(frozen=True)
 class _Job:
-    """The picklable part of a spec that a worker needs (a Material is not
-    picklable: its provenance is a mappingproxy; its law is)."""
+    """What a worker needs of a spec.  ``law`` is the whole Material (it
+    pickles), so that its cohesive offset reaches the kernel."""
 
     family: FootpadFamily
     law: object
@@ -203,7 +203,7 @@ class _Job:
 def _job(spec):
     return _Job(
         spec.family,
-        spec.material.law,
+        spec.material,
         spec.gammas,
         spec.gammas_deg,
         spec.depths,
