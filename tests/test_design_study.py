@@ -8,7 +8,6 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-import terradyn as td
 from terradyn.design import FootpadFamily
 from terradyn.design.findings import classify_shapes, study_findings
 from terradyn.design.study import run_study
@@ -105,4 +104,10 @@ def test_study_refuses_a_different_comparison_before_writing(study):
         run_study(result.directory, family=family, comparison="poppy-lp")
     after = {p: p.read_bytes() for p in result.directory.rglob("*") if p.is_file()}
     assert before == after
-    assert td.design is not None
+
+
+def test_summary_says_when_the_main_law_is_synthetic(study):
+    result, _ = study  # default main law: the synthetic demo powder
+    summary = result.summary_path.read_text()
+    assert "The main law is synthetic" in summary
+    assert "cornstarch" not in summary.lower()

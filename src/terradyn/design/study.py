@@ -363,6 +363,16 @@ def _blocks(
         )
     )
     blocks.append(Block("heading", "Findings of the study, checked against our table", 2))
+    if dict(spec.material.provenance).get("synthetic", False):
+        blocks.append(
+            Block(
+                "text",
+                "The main law is synthetic: its coefficients were invented to mimic the study's "
+                "qualitative findings about the material, so agreement on the material finding "
+                "is by construction; the shape findings are a consistency check of the model, "
+                "not an independent confirmation.",
+            )
+        )
     verdict = {True: "agrees", False: "differs", None: "not checked"}
     blocks.append(
         Block(

@@ -409,8 +409,9 @@ def _prepare_folder(directory, spec, chunk_size, *, write=True):
             "shapes": spec.family.size,
         },
     }
-    (directory / CHUNK_DIR).mkdir(parents=True, exist_ok=True)
+    # the manifest first: a run killed between the two still leaves a folder it can resume
     write_text_atomic(manifest_path, json.dumps(manifest, indent=2) + "\n")
+    (directory / CHUNK_DIR).mkdir(parents=True, exist_ok=True)
     return chunk_size
 
 

@@ -15,6 +15,8 @@ def atomic_path(path):
     """Yield a temporary path beside ``path``; move it into place on success.
 
     On an exception the temporary file is removed and ``path`` is untouched.
+    The temporary file is flushed to disk (fsync) before the move, so that
+    after a crash ``path`` holds either the old or the whole new content.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -23,6 +25,8 @@ def atomic_path(path):
     os.chmod(temporary, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
     try:
         yield Path(temporary)
+        with open(temporary, "rb+") as written:
+            os.fsync(written.fileno())
         os.replace(temporary, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

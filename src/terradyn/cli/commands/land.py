@@ -197,16 +197,9 @@ def _pad(args):
 
 
 def _material(args):
-    if args.material in materials.names():
-        material = materials.get(args.material)
-    elif args.material.endswith(".json"):
-        material = materials.load(args.material)
-    else:
-        raise CommandError(
-            f"--material: unknown material {args.material!r}; expected one of "
-            f"{list(materials.names())} or a .json file"
-        )
     import dataclasses
+
+    material = materials.resolve(args.material, argument="--material")
 
     changes = {}
     if args.density_kg_m3 is not None:
