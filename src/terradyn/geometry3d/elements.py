@@ -30,6 +30,10 @@ class Elements3D:
     closed : bool
         True when the elements bound a closed body (only faces leading into
         the medium carry stress, see :mod:`terradyn.forces3d`).
+    vertices : numpy.ndarray, shape (m, 3), optional
+        Corner points of the surface [m], kept by the builders so that the
+        body's true lowest point is known (:meth:`lowest_height`); a pointed
+        body's lowest centroid can sit well above its tip.
 
     Notes
     -----
@@ -50,6 +54,7 @@ class Elements3D:
     normals: np.ndarray
     areas: np.ndarray
     closed: bool = True
+    vertices: np.ndarray | None = None
 
     def __post_init__(self):
         centres, normals, areas = map(_readonly, (self.centres, self.normals, self.areas))
@@ -75,6 +80,15 @@ class Elements3D:
         object.__setattr__(self, "normals", normals)
         object.__setattr__(self, "areas", areas)
         object.__setattr__(self, "closed", bool(self.closed))
+        if self.vertices is not None:
+            vertices = _readonly(self.vertices)
+            if vertices.ndim != 2 or vertices.shape[1] != 3 or not np.isfinite(vertices).all():
+                raise ValueError(
+                    f"vertices: expected finite points of shape (m, 3), got {vertices.shape}"
+                )
+            if self.batch_shape != ():
+                raise ValueError("vertices: only single bodies (no batch axes) carry vertices")
+            object.__setattr__(self, "vertices", vertices)
 
     @property
     def count(self):
@@ -92,7 +106,10 @@ class Elements3D:
         return self.areas.sum(axis=-1)
 
     def lowest_height(self):
-        """Height of the lowest element centroid [m] (padding ignored)."""
+        """Height of the body's lowest point [m]: its lowest vertex when the
+        vertices are known, else its lowest element centroid (padding ignored)."""
+        if self.vertices is not None and len(self.vertices):
+            return float(self.vertices[:, 2].min())
         z = np.where(self.areas > 0, self.centres[..., 2], np.inf)
         return z.min(axis=-1)
 
@@ -116,13 +133,19 @@ class Elements3D:
         translation : array_like, shape (3,)
             [m].
         """
-        centres, normals = self.centres, self.normals
+        centres, normals, vertices = self.centres, self.normals, self.vertices
         if rotation is not None:
             matrix = rotation.as_matrix()
             centres = centres @ matrix.T
             normals = normals @ matrix.T
+            vertices = None if vertices is None else vertices @ matrix.T
+        shift = np.asarray(translation, dtype=float)
         return Elements3D(
-            centres + np.asarray(translation, dtype=float), normals, self.areas, self.closed
+            centres + shift,
+            normals,
+            self.areas,
+            self.closed,
+            None if vertices is None else vertices + shift,
         )
 
 
@@ -142,9 +165,11 @@ def concatenate(parts, *, closed=True):
     for part in parts:
         if part.batch_shape != ():
             raise ValueError(f"parts: expected single bodies, got batch shape {part.batch_shape}")
+    known = all(p.vertices is not None for p in parts)
     return Elements3D(
         np.concatenate([p.centres for p in parts]),
         np.concatenate([p.normals for p in parts]),
         np.concatenate([p.areas for p in parts]),
         closed,
+        np.concatenate([p.vertices for p in parts]) if known else None,
     )

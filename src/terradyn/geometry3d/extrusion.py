@@ -91,4 +91,12 @@ def extrude(profile, *, n_width=1, caps=True):
         centres = np.vstack([centres, cap_centres])
         normals = np.vstack([normals, [[0.0, -1.0, 0.0], [0.0, 1.0, 0.0]]])
         areas = np.concatenate([areas, [area, area]])
-    return Elements3D(centres, normals, areas, closed)
+    start, end = profile.endpoints()
+    ends = np.concatenate([start[keep], end[keep]])
+    corners = np.concatenate(
+        [
+            np.stack([ends[:, 0], np.full(len(ends), y_side), ends[:, 1]], axis=-1)
+            for y_side in (-width / 2, width / 2)
+        ]
+    )
+    return Elements3D(centres, normals, areas, closed, corners)

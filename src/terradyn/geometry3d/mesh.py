@@ -222,7 +222,8 @@ def from_triangles(vertices, faces, *, closed=True):
             )
     a, b, c, cross = _face_vectors(vertices, faces)
     doubled = np.linalg.norm(cross, axis=1)
-    return Elements3D((a + b + c) / 3.0, cross / doubled[:, None], doubled / 2.0, closed)
+    corners = np.asarray(vertices, dtype=float)[np.unique(np.asarray(faces))]
+    return Elements3D((a + b + c) / 3.0, cross / doubled[:, None], doubled / 2.0, closed, corners)
 
 
 def from_trimesh(mesh, *, closed=True):

@@ -110,4 +110,14 @@ def revolve(profile, *, n_around=48, axis_x=0.0):
         axis=-1,
     ).reshape(-1, 3)
     areas = np.repeat(length * mean_r * d_phi, n_around)
-    return Elements3D(centres, normals, areas, not profile.two_sided)
+    corner_phi = np.arange(n_around) * d_phi
+    ring_r, ring_z = np.concatenate([ra, rb]), np.concatenate([za, zb])
+    corners = np.stack(
+        [
+            (ring_r[:, None] * np.cos(corner_phi)).ravel(),
+            (ring_r[:, None] * np.sin(corner_phi)).ravel(),
+            np.repeat(ring_z, n_around),
+        ],
+        axis=-1,
+    )
+    return Elements3D(centres, normals, areas, not profile.two_sided, corners)
