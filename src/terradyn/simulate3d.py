@@ -1,9 +1,9 @@
 """A 3D body along a rigid motion -> force and moment history.
 
 :func:`simulate_3d` evaluates every element at every step, vectorised over
-(steps, elements) in chunks that bound memory; :func:`body_force` is the
-single-state evaluation used by time integrators
-(:mod:`terradyn.dynamics.touchdown`).
+(steps, elements) in chunks that bound memory.  Time integrators
+(:mod:`terradyn.dynamics.touchdown`) call
+:func:`terradyn.forces3d.element_stresses_3d` directly.
 
 A quasi-static run (``inertia=False``) at a Froude number ``Fr = v^2 / (g
 L)`` above :data:`INERTIAL_FROUDE` (about 1.5: above it inertial drag
@@ -19,9 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from terradyn.conventions import PARALLEL_TOLERANCE
-from terradyn.forces3d import element_stresses_3d, resultants_3d, vertical_scale
+from terradyn.forces3d import vertical_scale
 from terradyn.geometry3d.elements import Elements3D
-from terradyn.kinematics3d import Motion3D, point_velocities_3d
+from terradyn.kinematics3d import Motion3D
 from terradyn.laws.projection import as_law3d
 from terradyn.material import EARTH_GRAVITY
 
@@ -29,7 +29,6 @@ __all__ = [
     "INERTIAL_FROUDE",
     "ForceHistory3D",
     "InertiaWarning",
-    "body_force",
     "froude_number",
     "medium_parameters",
     "simulate_3d",
@@ -136,64 +135,6 @@ def _warn_froude(speed, gravity, length, stacklevel=3):
             InertiaWarning,
             stacklevel=stacklevel,
         )
-
-
-def body_force(
-    body,
-    law,
-    position,
-    velocity,
-    *,
-    orientation=None,
-    angular_velocity=(0.0, 0.0, 0.0),
-    surface_height=0.0,
-    cohesion=0.0,
-    inertia=0.0,
-    moment_point=None,
-):
-    """Force and moment on a body in one state; trusts its inputs.
-
-    Parameters
-    ----------
-    body : Elements3D
-        A single body in its own frame.
-    law : 3D stress law
-    position, velocity : array_like, shape (3,)
-        Frame origin [m] and its velocity [m/s].
-    orientation : scipy.spatial.transform.Rotation, optional
-    angular_velocity : array_like, shape (3,)
-        [rad/s], fixed frame.
-    surface_height : float
-        [m].
-    cohesion : float
-        [Pa].
-    inertia : float
-        ``lambda rho`` [kg/m^3].
-    moment_point : array_like, shape (3,), optional
-        Fixed-frame point [m]; default the frame origin.
-
-    Returns
-    -------
-    force, moment : numpy.ndarray, shape (3,)
-    """
-    offsets, normals = body.centres, body.normals
-    if orientation is not None:
-        matrix = orientation.as_matrix()
-        offsets, normals = offsets @ matrix.T, normals @ matrix.T
-    position = np.asarray(position, dtype=float)
-    velocities = point_velocities_3d(velocity, angular_velocity, offsets)
-    centres = offsets + position
-    stresses, _ = element_stresses_3d(
-        normals,
-        velocities,
-        surface_height - centres[:, 2],
-        law,
-        closed=body.closed,
-        cohesion=cohesion,
-        inertia=inertia,
-    )
-    point = position if moment_point is None else np.asarray(moment_point, dtype=float)
-    return resultants_3d(stresses, body.areas, centres, point)
 
 
 def _per_step_sums(columns, step, steps):

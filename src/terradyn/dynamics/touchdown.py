@@ -4,9 +4,9 @@ Model
 -----
 The leg carries its share ``m`` of the lander's mass on a rigid footpad (any
 :class:`~terradyn.geometry3d.Elements3D`) that keeps its orientation.  At
-``t = 0`` the pad's lowest element centroid touches the free surface and the
-leg moves at ``velocity``.  Newton's law ``m a = F(x, v) - m g z`` with the
-RFT force ``F`` of :func:`terradyn.simulate3d.body_force` (quasi-static, plus
+``t = 0`` the pad's lowest point touches the free surface and the leg moves
+at ``velocity``.  Newton's law ``m a = F(x, v) - m g z`` with the RFT force
+``F`` of :func:`terradyn.forces3d.element_stresses_3d` (quasi-static, plus
 the dynamic-RFT inertial term when asked) is integrated with
 :func:`scipy.integrate.solve_ivp` (DOP853).  The run ends when the leg stops
 sinking: the event ``v_z = 0`` (crossing upward).  Under quasi-static RFT the
@@ -106,7 +106,7 @@ class Touchdown:
     Attributes
     ----------
     sinkage : float
-        Final depth of the pad's lowest element centroid [m].
+        Final depth of the pad's lowest point [m].
     peak_force : float
         Largest magnitude of the force of the ground on the leg [N] (over
         the history samples, which include the stop).
