@@ -111,3 +111,11 @@ def test_summary_says_when_the_main_law_is_synthetic(study):
     summary = result.summary_path.read_text()
     assert "The main law is synthetic" in summary
     assert "cornstarch" not in summary.lower()
+
+
+def test_shadowless_table_must_match_row_for_row(study):
+    result, _ = study
+    table = pq.read_table(result.table_path)
+    reordered = table.take(np.arange(table.num_rows)[::-1])
+    with pytest.raises(ValueError, match="do not match the table's row for row"):
+        study_findings(table, shadowless=reordered)

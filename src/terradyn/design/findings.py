@@ -242,6 +242,13 @@ def study_findings(table, *, shadowless=None, comparison=None, comparison_name="
         for g in (low, high):
             rows = gamma_rows(table, g)
             ref_rows = gamma_rows(shadowless, g)
+            if not np.array_equal(
+                column(table, "shape")[rows], column(shadowless, "shape")[ref_rows]
+            ):
+                raise ValueError(
+                    "shadowless: its shapes do not match the table's row for row at "
+                    f"{g:g} deg; give the same family's sweep without shadowing"
+                )
             change = (fz[rows] - other[ref_rows]) / np.where(
                 other[ref_rows] != 0, other[ref_rows], 1
             )
