@@ -65,11 +65,35 @@ def test_rod_and_cohesion_add_their_hand_calculated_forces():
     assert rod.force[i, 0] == pytest.approx(-rod_drag * depth[i] * 0.5, rel=1e-9)
     assert rod.force[i, 1] == pytest.approx(rod_drag * depth[i] * math.sin(math.radians(60)))
     plate = data.plates()[0]
+    # the core's cohesion model (Material.cohesion): extra depth c / alpha_z(0, 90 deg),
+    # here 200 Pa / 0.25 N/cm^3 = 200 / 2.5e5 m = 0.8 mm, on the whole (flat) plate
     ax, az = law.alpha(0.0, math.radians(60))
-    expected_z = az * AREA * depth[i] + cohesion * AREA * math.sin(math.radians(60))
+    extra = cohesion / 2.5e5
+    expected_z = az * AREA * (depth[i] + extra)
     assert plate.force[i, 1] - rod.force[i, 1] == pytest.approx(expected_z, rel=1e-9)
-    expected_x = -ax * AREA * depth[i] - cohesion * AREA * 0.5
+    expected_x = -ax * AREA * (depth[i] + extra)
     assert plate.force[i, 0] - rod.force[i, 0] == pytest.approx(expected_x, rel=1e-9)
+
+
+def test_cohesive_offset_is_the_materials_cohesion_in_the_core():
+    # the same forces as force_vs_depth with Material(cohesion=c), and the material's own
+    # cohesion is used when no offset is given
+    import dataclasses
+
+    law = dataclasses.replace(td.materials.get("demo-powder"), cohesion=300.0)
+    p = protocol([30], [45], repeats=1)
+    own = td.experiments.simulate_experiment(law, protocol=p, output_rate=100, **quiet())
+    given = td.experiments.simulate_experiment(
+        td.materials.get("demo-powder"), protocol=p, output_rate=100,
+        **quiet(cohesive_offset=300.0),
+    )  # fmt: skip
+    np.testing.assert_array_equal(own.plates()[0].force, given.plates()[0].force)
+    assert own.metadata["cohesive_offset_Pa"] == "300"
+    # intercept of the cell = alpha(beta, gamma) * c / alpha_z(0, 90 deg)
+    table = td.fitting.alpha_table(own)
+    ax, az = law.alpha(math.radians(30), math.radians(45))
+    assert table.intercept_z[0] == pytest.approx(az * 300.0 / 2.5e5, rel=1e-4)
+    assert table.intercept_x[0] == pytest.approx(ax * 300.0 / 2.5e5, rel=1e-4)
 
 
 def test_write_and_read_back_keep_the_data(tmp_path):
@@ -110,3 +134,9 @@ def test_shipped_demo_is_synthetic_small_and_fits():
     assert "SYNTHETIC" in readme and "NOT measurements" in readme
     data = td.experiments.read(folder)
     assert data.synthetic and len(data.plates()) == 108  # 54 intrusions + 54 drags
+    # made with a cohesion of 150 Pa (README.txt): fitted back within 3 standard errors
+    assert data.metadata["cohesive_offset_Pa"] == "150"
+    assert "extra depth" in data.metadata["cohesion_model"]
+    fit = td.fitting.fit_law(td.fitting.alpha_table(data), bootstrap=0)
+    assert abs(fit.cohesion - 150.0) < 3 * fit.cohesion_error
+    assert 0 < fit.cohesion_error < 50.0

@@ -72,10 +72,46 @@ def test_noisy_round_trip_within_tolerance(demo_law):
     assert all(
         np.isfinite(fit.standard_errors[t]) and fit.standard_errors[t] > 0 for t in fit.terms
     )
-    # the intercept of vertical pushes is the cohesive stress, within 10 %
-    down = np.isclose(table.intrusion_angle, math.pi / 2)
+    # the intercept of a horizontal plate pushed down is the cohesion, within 10 %
+    down = np.isclose(table.intrusion_angle, math.pi / 2) & np.isclose(table.attack_angle, 0)
     np.testing.assert_allclose(table.intercept_z[down], cohesion, rtol=0.1)
     assert set(table.trial_count) == {3}
+    # the cohesion fitted back from all intercepts within 10 % (30 Pa) and within 3
+    # standard errors, the standard error below 10 %; the material and provenance carry it
+    assert fit.cohesion == pytest.approx(cohesion, rel=0.1)
+    assert 0 < fit.cohesion_error < 30.0
+    assert abs(fit.cohesion - cohesion) < 3 * fit.cohesion_error
+    assert fit.material.cohesion == pytest.approx(fit.cohesion)
+    assert fit.material.provenance["cohesion_Pa"] == pytest.approx(fit.cohesion)
+    assert fit.material.provenance["cohesion_standard_error_Pa"] == pytest.approx(
+        fit.cohesion_error
+    )
+
+
+def test_noise_free_cohesion_round_trip_is_exact(demo_law):
+    data = td.experiments.simulate_experiment(
+        demo_law, output_rate=50, noise=0.0, repeat_scatter=0.0, cohesive_offset=250.0
+    )
+    fit = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=0)
+    assert fit.cohesion == pytest.approx(250.0, abs=0.05)
+    no = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=0, cohesion=False)
+    assert no.material.cohesion == 0.0 and math.isnan(no.cohesion)
+
+
+def test_fit_cohesion_by_hand():
+    # alpha_z0 = 2 N/m^3, alphas 1, 2, 2 -> u = alpha / alpha_z0 = 0.5, 1, 1;
+    # intercepts 1, 2, 2 Pa lie on y = 2 u: c = 2 Pa, standard error 0
+    c, se = td.fitting.fit_cohesion([1.0, 2.0, 2.0], [1.0, 2.0, 2.0], 2.0)
+    assert c == pytest.approx(2.0) and se == pytest.approx(0.0, abs=1e-12)
+    # one more point y = 1.5 at u = 1: sum(u y) = 0.5 + 2 + 2 + 1.5 = 6, sum(u^2) = 3.25,
+    # c = 6 / 3.25 = 1.846154 Pa; residuals 0.076923, 0.153846, 0.153846, -0.346154,
+    # RSS = 0.005917 + 0.023669 + 0.023669 + 0.119822 = 0.173077, s^2 = RSS / 3 = 0.057692,
+    # SE = sqrt(0.057692 / 3.25) = 0.133235 Pa
+    c, se = td.fitting.fit_cohesion([1.0, 2.0, 2.0, 1.5], [1.0, 2.0, 2.0, 2.0], 2.0)
+    assert c == pytest.approx(1.846154, abs=1e-6)
+    assert se == pytest.approx(0.133235, abs=1e-6)
+    # nothing to estimate from: NaN
+    assert all(math.isnan(v) for v in td.fitting.fit_cohesion([np.nan], [1.0], 2.0))
 
 
 def test_bootstrap_intervals_cover_at_about_their_nominal_rate(demo_law):

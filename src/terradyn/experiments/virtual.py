@@ -5,8 +5,14 @@ the study's size at attack angle ``beta`` moving along ``gamma``), so a law
 fitted back from these data can be compared with the law that made them.  On
 top of the law, and each optional:
 
-* a cohesive stress ``cohesive_offset`` [Pa] opposing the motion, over the
-  submerged plate area (it appears as the intercept of stress against depth);
+* a cohesive offset ``cohesive_offset`` [Pa], modelled exactly as the core
+  models :attr:`terradyn.Material.cohesion`: an EXTRA DEPTH
+  ``cohesion / alpha_z(0, 90 deg)`` on every submerged leading element (the
+  Mohr-Coulomb "attraction" ``c cot(phi)`` acting as extra overburden).  The
+  forces come from :func:`terradyn.force_vs_depth` with the material's
+  cohesion replaced, so the intercept of stress against depth of cell
+  ``(beta, gamma)`` is ``alpha(beta, gamma) * cohesion / alpha_z(0, 90 deg)``
+  (``cohesion`` itself for a horizontal plate pushed straight down);
 * rod drag ``rod_drag * depth`` [N] opposing the motion, in plate and
   rod-only runs alike (the rod is immersed as deep as the plate centre);
 * repeat-to-repeat scatter: each plate trial's law is scaled by a factor
@@ -28,6 +34,7 @@ real medium.  Every dataset made here says ``synthetic: true`` in its manifest.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -36,6 +43,7 @@ import numpy as np
 from terradyn.conventions import CM
 from terradyn.experiments.dataset import ExperimentDataset, Trial
 from terradyn.geometry import plate
+from terradyn.material import Material
 from terradyn.simulate import force_vs_depth
 
 __all__ = ["StudyProtocol", "simulate_experiment"]
@@ -132,11 +140,21 @@ def _layers(centre_depth, lowest_depth, protocol, surface_layer, bottom_layer):
     return factor
 
 
+def _with_cohesion(material, cohesion):
+    """The material with its cohesion set (a bare law is wrapped in a Material)."""
+    if isinstance(material, Material):
+        if cohesion is None:
+            return material
+        return dataclasses.replace(material, cohesion=cohesion)
+    name = getattr(material, "name", type(material).__name__)
+    return Material(name=str(name), law=material, cohesion=0.0 if cohesion is None else cohesion)
+
+
 def simulate_experiment(
     material,
     *,
     protocol=None,
-    cohesive_offset=0.0,
+    cohesive_offset=None,
     rod_drag=20.0,
     noise=0.05,
     repeat_scatter=0.05,
@@ -154,8 +172,11 @@ def simulate_experiment(
         The law that makes the plate forces.
     protocol : StudyProtocol, optional
         Grid, plate, speed, repeats, container (default: the study's).
-    cohesive_offset : float
-        Cohesive stress opposing the motion [Pa].
+    cohesive_offset : float, optional
+        Cohesion [Pa] of the medium, in the core's model (extra depth
+        ``cohesion / alpha_z(0, 90 deg)`` on every submerged leading element,
+        :attr:`terradyn.Material.cohesion`); it replaces the material's own
+        cohesion.  Default: the material's cohesion (0 for a bare law).
     rod_drag : float
         Rod drag per unit immersion depth [N/m].
     noise : float
@@ -193,7 +214,8 @@ def simulate_experiment(
     if not hasattr(material, "alpha"):
         raise TypeError(f"material: expected a Material or law with .alpha(), got {material!r}")
     checks = {
-        "cohesive_offset": cohesive_offset, "rod_drag": rod_drag, "noise": noise,
+        "cohesive_offset": 0.0 if cohesive_offset is None else cohesive_offset,
+        "rod_drag": rod_drag, "noise": noise,
         "repeat_scatter": repeat_scatter, "surface_layer": surface_layer,
         "bottom_layer": bottom_layer,
     }  # fmt: skip
@@ -208,6 +230,8 @@ def simulate_experiment(
             f"{protocol.sensor_rate:g} Hz, got {output_rate}"
         )
     factor = round(factor)
+    source = material
+    material = _with_cohesion(material, cohesive_offset)
     rng = np.random.default_rng(seed)
     half = protocol.plate_length / 2
     trials = []
@@ -249,7 +273,6 @@ def simulate_experiment(
             )
             layers = _layers(centre, lowest, protocol, surface_layer, bottom_layer)
             law_force = history.force * (layers * ramp)[:, None]
-            cohesive = -cohesive_offset * history.area[:, None] * direction * ramp[:, None]
             rod = -rod_drag * np.maximum(centre, 0.0)[:, None] * direction
             suffix = "" if drag_depth is None else f"_d{round(drag_depth / CM, 6):g}cm"
             name = f"b{beta_deg:g}_g{gamma_deg:g}{suffix}"
@@ -263,7 +286,7 @@ def simulate_experiment(
             runs_here = [("rod-only", 1, rod)]
             for repeat in range(1, protocol.repeats + 1):
                 scale = 1.0 + repeat_scatter * rng.standard_normal()
-                runs_here.append(("plate", repeat, scale * law_force + cohesive + rod))
+                runs_here.append(("plate", repeat, scale * law_force + rod))
             for kind, repeat, force in runs_here:
                 noisy = force + noise * rng.standard_normal(force.shape)
                 trial_id = f"{name}_rod" if kind == "rod-only" else f"{name}_r{repeat}"
@@ -283,13 +306,15 @@ def simulate_experiment(
                         **common,
                     )
                 )
-    name = getattr(material, "name", type(material).__name__)
+    name = getattr(source, "name", type(source).__name__)
     metadata = {
         "synthetic": "true",
         "note": "SYNTHETIC data made from a known law by terradyn; not a measurement of any medium",
         "description": "virtual plate experiments made by terradyn.experiments.simulate_experiment",
         "law": name,
-        "cohesive_offset_Pa": f"{cohesive_offset:g}",
+        "cohesive_offset_Pa": f"{material.cohesion:g}",
+        "cohesion_model": "extra depth cohesion / alpha_z(0, 90 deg) on submerged leading "
+        "elements (terradyn.Material.cohesion)",
         "rod_drag_N_m": f"{rod_drag:g}",
         "noise_N": f"{noise:g}",
         "repeat_scatter": f"{repeat_scatter:g}",

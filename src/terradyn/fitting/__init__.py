@@ -10,6 +10,7 @@
 True
 """
 
+from terradyn.fitting.cohesion import fit_cohesion
 from terradyn.fitting.fourier_fit import FitResult, fit_law, undetermined_terms
 from terradyn.fitting.lines import LineFit, fit_line
 from terradyn.fitting.processing import (
@@ -29,6 +30,7 @@ __all__ = [
     "FitResult",
     "LineFit",
     "alpha_table",
+    "fit_cohesion",
     "fit_law",
     "fit_line",
     "plate_stress",

@@ -15,6 +15,12 @@ cell mean is moved away from the cell mean by ``sqrt(n / (n - 1))`` (the
 rescaled bootstrap), which brings the coverage of the intervals close to
 nominal even with the study's three repeats.  Cells with one repeat do not
 vary.  The random generator is seeded (``seed``).
+
+The cohesion of the fitted :class:`~terradyn.Material` comes from the
+table's intercepts in the core's extra-depth model (see
+:mod:`terradyn.fitting.cohesion`): ``intercept = alpha * c / alpha_z(0, 90
+deg)``, least squares over the x and z intercepts of every cell, on the
+fitted law's alpha.
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ from types import MappingProxyType
 import numpy as np
 
 from terradyn.conventions import N_PER_CM3
+from terradyn.fitting.cohesion import fit_cohesion
 from terradyn.fitting.table import AlphaTable
 from terradyn.laws import FourierLaw, design_matrix, term_set
 from terradyn.material import Material
@@ -105,6 +112,10 @@ class FitResult:
     table : AlphaTable
     bootstrap : numpy.ndarray, shape (b, k)
         The bootstrap coefficients [N/m^3] (empty with ``bootstrap=0``).
+    cohesion, cohesion_error : float
+        Least-squares cohesion from the intercepts and its standard error
+        [Pa] (NaN when not estimated); ``material.cohesion`` is this value,
+        or 0 when it is NaN or negative (the provenance says so).
     """
 
     material: Material
@@ -122,8 +133,12 @@ class FitResult:
     residuals: np.ndarray = field(repr=False)
     table: AlphaTable = field(repr=False)
     bootstrap: np.ndarray = field(repr=False)
+    cohesion: float = float("nan")
+    cohesion_error: float = float("nan")
 
     def __post_init__(self):
+        object.__setattr__(self, "cohesion", float(self.cohesion))
+        object.__setattr__(self, "cohesion_error", float(self.cohesion_error))
         for name in ("coefficients", "standard_errors"):
             values = {k: float(v) for k, v in getattr(self, name).items()}
             object.__setattr__(self, name, MappingProxyType(values))
@@ -186,6 +201,7 @@ def fit_law(
     seed=0,
     name="fitted-law",
     date=None,
+    cohesion=True,
 ):
     """Fit a Fourier stress law to an alpha table.
 
@@ -206,6 +222,10 @@ def fit_law(
         Name of the fitted material.
     date : str, optional
         ISO date recorded in the provenance (default: now, UTC).
+    cohesion : bool
+        Estimate the cohesion [Pa] from the table's intercepts (default;
+        :mod:`terradyn.fitting.cohesion`).  False, or a table without
+        intercepts, gives a cohesionless material.
 
     Returns
     -------
@@ -274,6 +294,15 @@ def fit_law(
         low, high = np.percentile(samples, [tail, 100 - tail], axis=0)
         intervals = {t: (float(a), float(b)) for t, a, b in zip(ordered, low, high, strict=True)}
     law = FourierLaw(ordered, np.array([coefficients[t] for t in ordered]))
+    cohesion_estimate, cohesion_error = float("nan"), float("nan")
+    if cohesion and "intercept_x" in table.repeats and "intercept_z" in table.repeats:
+        fitted = np.broadcast_to(law.alpha(table.attack_angle, table.intrusion_angle), (2, cells))
+        cohesion_estimate, cohesion_error = fit_cohesion(
+            np.concatenate([table.intercept_x, table.intercept_z]),
+            fitted.ravel(),
+            float(law.alpha(0.0, np.pi / 2)[1]),
+        )
+    material_cohesion = cohesion_estimate if cohesion_estimate > 0 else 0.0
     when = date or datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
     synthetic = table.metadata.get("synthetic") == "true"
     provenance = {
@@ -297,6 +326,14 @@ def fit_law(
         "standard_errors_N_cm3": {
             t: (None if np.isnan(errors[t]) else float(errors[t]) / N_PER_CM3) for t in ordered
         },
+        "cohesion_Pa": None if np.isnan(cohesion_estimate) else cohesion_estimate,
+        "cohesion_standard_error_Pa": None if np.isnan(cohesion_error) else cohesion_error,
+        "cohesion_method": (
+            "least squares of the cell-mean intercepts (x and z) on fitted alpha / "
+            "alpha_z(0, 90 deg): the extra-depth model of terradyn.Material.cohesion"
+            if cohesion else "not estimated (cohesion=False)"
+        ),
+        "cohesion_in_material_Pa": material_cohesion,
         "bootstrap": {"resamples": bootstrap, "seed": seed, "confidence": confidence},
         "confidence_intervals_N_cm3": {
             t: (None if np.isnan(a) else [a / N_PER_CM3, b / N_PER_CM3])
@@ -313,6 +350,7 @@ def fit_law(
         "arXiv 2412.05801; Fourier form of Li, Zhang and Goldman 2013)",
         notes=notes,
         provenance=provenance,
+        cohesion=material_cohesion,
     )
     return FitResult(
         material=material,
@@ -330,4 +368,6 @@ def fit_law(
         residuals=residuals,
         table=table,
         bootstrap=samples,
+        cohesion=cohesion_estimate,
+        cohesion_error=cohesion_error,
     )

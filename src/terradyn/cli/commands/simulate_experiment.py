@@ -40,7 +40,14 @@ def register(subparsers):
     )
     parser.add_argument("--gamma-deg", default="0,30,60,90", help="intrusion angles")
     parser.add_argument("--repeats", type=int, default=3, help="plate trials per cell")
-    parser.add_argument("--cohesive-offset-pa", type=float, default=0.0, help="cohesive stress")
+    parser.add_argument(
+        "--cohesive-offset-pa",
+        type=float,
+        default=None,
+        help="cohesion c [Pa] in terradyn's model: extra depth c / alpha_z(0, 90 deg) on every "
+        "submerged leading element (Material.cohesion), so a cell's stress intercept is "
+        "alpha(beta, gamma) c / alpha_z(0, 90 deg); default: the law's own cohesion",
+    )
     parser.add_argument("--rod-drag-n-m", type=float, default=20.0, help="rod drag per depth")
     parser.add_argument("--noise-n", type=float, default=0.05, help="sensor noise at 1 kHz")
     parser.add_argument("--repeat-scatter", type=float, default=0.05, help="relative scatter")
