@@ -201,3 +201,41 @@ def test_bad_nan_option_and_missing_folder(tmp_path):
 def test_comments_and_blank_lines_keep_line_numbers(tmp_path):
     plate = "# logger v2\n\ntime_s,fx_N,fz_N\n0,0,1\n1,0,x\n"
     refused(write_folder(tmp_path / "d", plate=plate), "p1.csv", 5, "non-numeric value 'x'")
+
+
+@pytest.mark.parametrize(
+    ("plate", "line", "fragment"),
+    [
+        # an extra field in an unused position: loadtxt(usecols=...) would accept it
+        (PLATE + "2.0,-2.0,22.0,9\n", 6, "expected 3 fields, got 4"),
+        # a missing field of an unused (ignored) column
+        ("time_s,fx_N,fz_N,torque_Nm\n0,0,1,0\n1,0,2\n2,0,3,0\n", 3, "expected 4 fields, got 3"),
+        # inline '#' text: loadtxt(comments='#') would strip it
+        (PLATE + "2.0,-2.0,22.0 # sensor saturated\n", 6, "non-numeric value"),
+    ],
+)
+def test_fast_path_does_not_accept_malformed_rows(tmp_path, plate, line, fragment):
+    refused(write_folder(tmp_path / "d", plate=plate), "p1.csv", line, fragment)
+
+
+def test_clean_files_take_the_fast_path_with_the_careful_paths_values(tmp_path, monkeypatch):
+    from terradyn.experiments import reader
+
+    folder = write_folder(tmp_path / "d", plate="# logger\n" + PLATE.replace("\n0.5", "\n\n0.5"))
+    taken = []
+    fast = reader._read_clean
+
+    def spy(*args):
+        result = fast(*args)
+        taken.append(result is not None)
+        return result
+
+    monkeypatch.setattr(reader, "_read_clean", spy)
+    quick = td.experiments.read(folder)
+    assert taken == [True, True]
+    monkeypatch.setattr(reader, "_read_clean", lambda *args: None)  # careful path only
+    careful = td.experiments.read(folder)
+    for a, b in zip(quick.trials, careful.trials, strict=True):
+        np.testing.assert_array_equal(a.time, b.time)
+        np.testing.assert_array_equal(a.force, b.force)
+    np.testing.assert_allclose(quick.trial("p1").force[:, 1], [2.0, 7.0, 12.0, 17.0])

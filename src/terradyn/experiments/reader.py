@@ -302,21 +302,36 @@ def _header(path):
     return None, None
 
 
-def _read_clean(path, columns, header_line):
+def _read_clean(path, columns, header_line, width):
     """Fast path for a file without missing values or errors; None otherwise
-    (the careful path then finds and reports the problem with its line)."""
+    (the careful path then finds and reports the problem with its line).
+
+    Taken only when every data line after the header has exactly ``width``
+    fields and no ``#`` anywhere (``np.loadtxt`` would otherwise accept
+    extra or missing fields in unused columns and inline ``#`` text).
+    """
     used = [(quantity, index, scale) for quantity, (index, scale) in columns.items()
             if index is not None]  # fmt: skip
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()[header_line:]
+    except UnicodeDecodeError:
+        return None
+    lines = np.array([line for line in lines if line.strip()], dtype=str)
+    if lines.size < 2:
+        return None
+    if np.any(np.char.count(lines, "#") > 0) or np.any(np.char.count(lines, ",") != width - 1):
+        return None
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             table = np.loadtxt(
-                path, delimiter=",", comments="#", skiprows=header_line,
-                usecols=[index for _, index, _ in used], ndmin=2, encoding="utf-8",
+                lines, delimiter=",", usecols=[index for _, index, _ in used], ndmin=2,
             )  # fmt: skip
-    except (ValueError, IndexError, UnicodeDecodeError):
+    except (ValueError, IndexError):
         return None
-    if table.shape[0] < 2 or not np.isfinite(table).all() or np.any(np.diff(table[:, 0]) <= 0):
+    if table.shape[0] != lines.size or not np.isfinite(table).all():
+        return None
+    if np.any(np.diff(table[:, 0]) <= 0):
         return None
     values = {quantity: table[:, i] * scale for i, (quantity, _, scale) in enumerate(used)}
     force = np.stack([values["fx"], values["fz"]], axis=1)
@@ -331,7 +346,7 @@ def _read_trial_file(path, *, nan):
             columns[quantity] = _unit_columns(
                 path, header_line, header, quantity, units, required=required
             )
-        clean = _read_clean(path, columns, header_line)
+        clean = _read_clean(path, columns, header_line, len(header))
         if clean is not None:
             return clean
     _, rows = _numbered_rows(path)
