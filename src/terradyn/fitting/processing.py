@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from terradyn.experiments.dataset import ExperimentDataset
+from terradyn.experiments.dataset import ExperimentDataset, grid_key
 from terradyn.fitting.lines import fit_line
 from terradyn.fitting.table import AlphaTable
 
@@ -171,7 +171,9 @@ def alpha_table(
     ------
     ValueError
         Naming the trial: too few samples in the window, rod-only runs that
-        do not cover it, a drag repeat with fewer than two drag depths.
+        do not cover it, a drag repeat with fewer than two drag depths, two
+        plate trials with the same (beta, gamma, drag depth) and repeat (both
+        ids named).
     """
     if not isinstance(data, ExperimentDataset):
         raise TypeError(f"data: expected an ExperimentDataset, got {type(data).__name__}")
@@ -183,10 +185,27 @@ def alpha_table(
     steady_fraction = float(steady_fraction)
     if not 0 < steady_fraction <= 1:
         raise ValueError(f"steady_fraction: expected a value in (0, 1], got {steady_fraction}")
-    units = {}  # (beta, gamma) -> {repeat: LineFit}
-    drags = {}  # (beta, repeat) -> [(depth, stress)]
+    units = {}  # cell key (beta, gamma) -> {repeat: LineFit}
+    angles = {}  # cell key -> (beta, gamma) [rad] of its first trial
+    drags = {}  # (cell key, repeat) -> [(depth, stress, trial)]
+    seen = {}  # (cell key, repeat, drag depth key) -> trial id
     for trial in data.plates():
-        cell = (trial.attack_angle, trial.intrusion_angle)
+        # cells keyed as the rod pairing keys them (grid_key: angles rounded to 1e-9 rad)
+        beta_key, gamma_key, depth_key = grid_key(
+            trial.attack_angle, trial.intrusion_angle, trial.drag_depth
+        )
+        cell = (beta_key, gamma_key)
+        angles.setdefault(cell, (trial.attack_angle, trial.intrusion_angle))
+        unit = (cell, trial.repeat, depth_key)
+        if unit in seen:
+            where = "" if depth_key is None else f", drag depth {depth_key * 100:g} cm"
+            raise ValueError(
+                f"data: plate trials {seen[unit]!r} and {trial.trial_id!r} are both repeat "
+                f"{trial.repeat} at beta = {np.degrees(trial.attack_angle):g} deg, gamma = "
+                f"{np.degrees(trial.intrusion_angle):g} deg{where}; expected one trial per "
+                "cell and repeat (renumber the repeats)"
+            )
+        seen[unit] = trial.trial_id
         if trial.is_drag:
             stress = _steady_stress(data, trial, steady_fraction, subtract_rod)
             drags.setdefault((cell, trial.repeat), []).append((trial.drag_depth, stress, trial))
@@ -198,7 +217,7 @@ def alpha_table(
         if np.unique(depths).size < 2:
             names = [p[2].trial_id for p in points]
             raise ValueError(
-                f"horizontal drag repeat {repeat} at beta = {np.degrees(cell[0]):g} deg: "
+                f"horizontal drag repeat {repeat} at beta = {np.degrees(angles[cell][0]):g} deg: "
                 f"trials {names} cover fewer than two drag depths"
             )
         units.setdefault(cell, {})[repeat] = fit_line(depths, np.array([p[1] for p in points]))
@@ -232,5 +251,8 @@ def alpha_table(
         "rod_subtracted": "true" if subtract_rod else "false",
     }
     return AlphaTable(
-        np.array([c[0] for c in cells]), np.array([c[1] for c in cells]), repeats, metadata
+        np.array([angles[c][0] for c in cells]),
+        np.array([angles[c][1] for c in cells]),
+        repeats,
+        metadata,
     )
