@@ -175,6 +175,10 @@ def _component_fit(terms, table, values, name):
 def _bootstrap_means(table, resamples, rng):
     """Rescaled-bootstrap cell means, shape (b, c, 2)."""
     values = np.stack([table.repeats["alpha_x"], table.repeats["alpha_z"]], -1)  # (c, r, 2)
+    # valid repeats first in every cell (the NaN padding may sit anywhere; AlphaTable
+    # guarantees that alpha_x and alpha_z are missing together)
+    order = np.argsort(np.isnan(values[..., 0]), axis=1, kind="stable")  # (c, r)
+    values = np.take_along_axis(values, order[..., None], axis=1)
     counts = table.trial_count  # (c,)
     width = values.shape[1]
     draw = np.floor(rng.random((resamples, len(table), width)) * counts[:, None]).astype(int)
