@@ -1,12 +1,19 @@
 """Write an :class:`ExperimentDataset` as a folder in the format of ``docs/experiments.md``.
 
 The folder is written into a temporary sibling and moved into place at the
-end, so a failed write leaves nothing half-written.
+end, so a failed write leaves nothing half-written; when an existing folder
+is replaced and the swap fails, the old folder is put back.  The manifest is
+written with :mod:`csv` (fields with commas or quotes are quoted); what the
+reader cannot read back unchanged is refused before anything is written:
+metadata keys with ``:`` or line breaks, metadata values with line breaks,
+keys or values with surrounding whitespace, and trial ids or file names with
+line breaks, surrounding whitespace or a leading ``#``.
 """
 
 from __future__ import annotations
 
 import contextlib
+import csv
 import io
 import math
 import os
@@ -21,9 +28,10 @@ from terradyn.experiments.reader import MANIFEST_NAME
 __all__ = ["write"]
 
 _MANIFEST_COLUMNS = (
-    "trial_id,file,kind,beta_deg,gamma_deg,speed_cm_s,plate_length_cm,plate_width_cm,"
-    "repeat,start_depth_cm,drag_depth_cm,depth_min_cm,depth_max_cm"
-)
+    "trial_id", "file", "kind", "beta_deg", "gamma_deg", "speed_cm_s", "plate_length_cm",
+    "plate_width_cm", "repeat", "start_depth_cm", "drag_depth_cm", "depth_min_cm", "depth_max_cm",
+)  # fmt: skip
+_LINE_BREAKS = ("\n", "\r")
 
 
 def _g(value, digits=10):
@@ -32,13 +40,41 @@ def _g(value, digits=10):
     return f"{value:.{digits}g}"
 
 
+def _check_text(dataset):
+    """Refuse what the manifest cannot hold so that read() gives it back unchanged."""
+    for key, value in dataset.metadata.items():
+        key, value = str(key), str(value)
+        if not key or ":" in key or any(c in key for c in _LINE_BREAKS) or key != key.strip():
+            raise ValueError(
+                f"dataset.metadata: key {key!r} cannot be written; expected a non-empty key "
+                "without ':', line breaks or surrounding spaces"
+            )
+        if any(c in value for c in _LINE_BREAKS) or value != value.strip():
+            raise ValueError(
+                f"dataset.metadata[{key!r}]: value {value!r} cannot be written; expected one "
+                "line without surrounding spaces"
+            )
+    for trial in dataset.trials:
+        for what, text in (("trial_id", trial.trial_id), ("file", trial.file)):
+            text = str(text)
+            if (any(c in text for c in _LINE_BREAKS) or text != text.strip()
+                    or text.startswith("#")):  # fmt: skip
+                raise ValueError(
+                    f"dataset: trial {trial.trial_id!r} has {what} {text!r}; expected one line "
+                    "without surrounding spaces or a leading '#'"
+                )
+
+
 def _manifest_text(dataset):
-    lines = [f"# {key}: {value}" for key, value in dataset.metadata.items()]
-    lines.append(_MANIFEST_COLUMNS)
+    buffer = io.StringIO()
+    for key, value in dataset.metadata.items():
+        buffer.write(f"# {key}: {value}\n")
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(_MANIFEST_COLUMNS)
     for trial in dataset.trials:
         low, high = trial.depth_window if trial.depth_window else (None, None)
         cm = 100.0
-        fields = [
+        writer.writerow([
             trial.trial_id,
             trial.file or f"{trial.trial_id}.csv",
             trial.kind,
@@ -52,9 +88,26 @@ def _manifest_text(dataset):
             _g(None if trial.drag_depth is None else trial.drag_depth * cm),
             _g(None if low is None else low * cm),
             _g(None if high is None else high * cm),
-        ]
-        lines.append(",".join(fields))
-    return "\n".join(lines) + "\n"
+        ])  # fmt: skip
+    return buffer.getvalue()
+
+
+def _swap(temporary, folder):
+    """Replace ``folder`` by ``temporary``; on failure the old folder is put back."""
+    old = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".old", dir=folder.parent))
+    kept = old / "data"
+    try:
+        os.replace(folder, kept)
+    except BaseException:
+        old.rmdir()
+        raise
+    try:
+        os.replace(temporary, folder)
+    except BaseException:
+        os.replace(kept, folder)
+        old.rmdir()
+        raise
+    shutil.rmtree(old, ignore_errors=True)
 
 
 def _trial_text(trial, *, synthetic=False):
@@ -95,10 +148,14 @@ def write(dataset, folder, *, overwrite=False, progress=None):
     ------
     FileExistsError
         If ``folder`` exists, is not empty and ``overwrite`` is False.
+    ValueError
+        For metadata or trial ids that the manifest cannot hold (see the
+        module docstring) or a trial file name that cannot be used.
     """
     folder = Path(folder)
     if folder.exists() and (not folder.is_dir() or any(folder.iterdir())) and not overwrite:
         raise FileExistsError(f"folder: {folder} exists and is not empty (use overwrite)")
+    _check_text(dataset)
     folder.parent.mkdir(parents=True, exist_ok=True)
     temporary = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".tmp", dir=folder.parent))
     try:
@@ -114,12 +171,7 @@ def write(dataset, folder, *, overwrite=False, progress=None):
             )
         (temporary / MANIFEST_NAME).write_text(_manifest_text(dataset), encoding="utf-8")
         if folder.exists():
-            old = Path(
-                tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".old", dir=folder.parent)
-            )
-            os.replace(folder, old / "data")
-            os.replace(temporary, folder)
-            shutil.rmtree(old)
+            _swap(temporary, folder)
         else:
             os.replace(temporary, folder)
     except BaseException:

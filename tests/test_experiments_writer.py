@@ -1,0 +1,81 @@
+"""The dataset writer: what it writes reads back unchanged, what cannot is refused,
+and a failed swap leaves the user's old folder in place."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+
+import numpy as np
+import pytest
+
+import terradyn as td
+from terradyn.experiments import writer
+
+
+@pytest.fixture(scope="module")
+def small():
+    protocol = td.experiments.StudyProtocol(
+        attack_angles=[0.0], intrusion_angles=[math.pi / 2], repeats=1
+    )
+    return td.experiments.simulate_experiment(
+        td.materials.get("demo-powder"), protocol=protocol, output_rate=50
+    )
+
+
+def renamed(data, names, metadata=None):
+    trials = [dataclasses.replace(t, trial_id=n, file=f"{n}.csv")
+              for t, n in zip(data.trials, names, strict=True)]  # fmt: skip
+    return td.experiments.ExperimentDataset(tuple(trials), metadata or data.metadata)
+
+
+def test_trial_ids_with_commas_and_quotes_read_back(small, tmp_path):
+    data = renamed(small, ['rod, "dry"', "plate,1"])
+    again = td.experiments.read(td.experiments.write(data, tmp_path / "d"))
+    assert [t.trial_id for t in again.trials] == ['rod, "dry"', "plate,1"]
+    assert [t.file for t in again.trials] == ['rod, "dry".csv', "plate,1.csv"]
+    np.testing.assert_allclose(again.trials[1].force, data.trials[1].force, rtol=1e-5)
+
+
+@pytest.mark.parametrize(
+    ("metadata", "names", "fragment"),
+    [
+        ({"synthetic": "true", "a:b": "x"}, None, r"metadata: key 'a:b' cannot be written"),
+        ({"synthetic": "true", "bad\nkey": "x"}, None, r"metadata: key 'bad\\nkey'"),
+        ({"synthetic": "true", "note": "two\nlines"}, None, r"metadata\['note'\]: value"),
+        ({"synthetic": "true", "note": " padded"}, None, r"metadata\['note'\]: value"),
+        (None, ["rod", "plate\n2"], r"trial 'plate\\n2' has trial_id"),
+        (None, ["rod", "#plate"], r"trial '#plate' has trial_id"),
+    ],
+)
+def test_what_cannot_be_read_back_is_refused_before_writing(
+    small, tmp_path, metadata, names, fragment
+):
+    data = renamed(small, names or ["rod", "plate"], metadata)
+    with pytest.raises(ValueError, match=fragment):
+        td.experiments.write(data, tmp_path / "d")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_failed_swap_restores_the_old_folder(small, tmp_path, monkeypatch):
+    folder = tmp_path / "d"
+    folder.mkdir()
+    (folder / "mine.txt").write_text("the user's data")
+    real = os.replace
+    calls = []
+
+    def failing(source, target):
+        calls.append((source, target))
+        if len(calls) == 2:  # the new folder into place
+            raise OSError("disk full")
+        return real(source, target)
+
+    monkeypatch.setattr(writer.os, "replace", failing)
+    with pytest.raises(OSError, match="disk full"):
+        td.experiments.write(small, folder, overwrite=True)
+    assert (folder / "mine.txt").read_text() == "the user's data"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d"]  # no temporary left
+    monkeypatch.setattr(writer.os, "replace", real)
+    td.experiments.write(small, folder, overwrite=True)
+    assert not (folder / "mine.txt").exists() and (folder / "manifest.csv").is_file()
