@@ -46,8 +46,50 @@ def plot_trial_forces(data, trial_id):
     return figure
 
 
-def plot_stress_lines(data, table, *, attack_angle, intrusion_angle, depth_window=None):
-    """Stress against depth of every repeat of one cell, with its fitted lines."""
+def _table_settings(table):
+    """Depth window [m], steady fraction and rod subtraction recorded by alpha_table."""
+    settings = {}
+    text = str(table.metadata.get("depth_window_cm", ""))
+    if ".." in text:
+        low, high = text.split("..", 1)
+        settings["depth_window"] = (float(low) / 100, float(high) / 100)
+    if table.metadata.get("steady_fraction", ""):
+        settings["steady_fraction"] = float(table.metadata["steady_fraction"])
+    if table.metadata.get("rod_subtracted", "") in ("true", "false"):
+        settings["subtract_rod"] = table.metadata["rod_subtracted"] == "true"
+    return settings
+
+
+def plot_stress_lines(
+    data,
+    table,
+    *,
+    attack_angle,
+    intrusion_angle,
+    depth_window=None,
+    steady_fraction=None,
+    subtract_rod=None,
+):
+    """Stress against depth of every repeat of one cell, with its fitted lines.
+
+    Parameters
+    ----------
+    data : ExperimentDataset
+    table : AlphaTable
+        The table fitted from ``data``.
+    attack_angle, intrusion_angle : float
+        The cell shown (the nearest one) [rad].
+    depth_window : (float, float), optional
+        Depth window of the line fit [m], shaded.
+    steady_fraction : float, optional
+        Steady part of horizontal drags [-].
+    subtract_rod : bool, optional
+        Whether the rod-only runs are subtracted.
+
+    Each of the last three defaults to what ``table.metadata`` records (the
+    settings of :func:`terradyn.fitting.alpha_table`), else to the library
+    defaults, so that the figure shows what was fitted.
+    """
     from terradyn.fitting.processing import (
         DEFAULT_DEPTH_WINDOW,
         DEFAULT_STEADY_FRACTION,
@@ -55,7 +97,14 @@ def plot_stress_lines(data, table, *, attack_angle, intrusion_angle, depth_windo
     )
 
     plt = pyplot()
-    window = DEFAULT_DEPTH_WINDOW if depth_window is None else depth_window
+    recorded = _table_settings(table)
+    if depth_window is None:
+        depth_window = recorded.get("depth_window", DEFAULT_DEPTH_WINDOW)
+    if steady_fraction is None:
+        steady_fraction = recorded.get("steady_fraction", DEFAULT_STEADY_FRACTION)
+    if subtract_rod is None:
+        subtract_rod = recorded.get("subtract_rod", True)
+    window = depth_window
     cell = int(
         np.argmin(
             np.hypot(table.attack_angle - attack_angle, table.intrusion_angle - intrusion_angle)
@@ -70,9 +119,9 @@ def plot_stress_lines(data, table, *, attack_angle, intrusion_angle, depth_windo
     figure, axes = plt.subplots(1, 2, figsize=(9, 3.6))
     signs = (-1.0, 1.0)
     for trial in trials:
-        coordinate, stress = plate_stress(data, trial)
+        coordinate, stress = plate_stress(data, trial, subtract_rod=subtract_rod)
         if trial.is_drag:
-            steady = coordinate >= coordinate[-1] * (1 - DEFAULT_STEADY_FRACTION)
+            steady = coordinate >= coordinate[-1] * (1 - steady_fraction)
             for i, axis in enumerate(axes):
                 value = signs[i] * stress[steady, i].mean()
                 axis.plot(trial.drag_depth * 100, value / 1e3, "o", color="C0", ms=4)

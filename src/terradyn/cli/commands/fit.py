@@ -13,6 +13,7 @@ import numpy as np
 from terradyn import experiments, fitting
 from terradyn.cli.lawarg import report_folder
 from terradyn.conventions import CM, N_PER_CM3
+from terradyn.fitting.processing import DEFAULT_DEPTH_WINDOW, DEFAULT_STEADY_FRACTION
 
 
 def register(subparsers):
@@ -33,10 +34,23 @@ def register(subparsers):
         "--terms", default="full", help="'full' (18 terms), 'li2013' (9) or names 'A[0,0],B[0,1]'"
     )
     parser.add_argument("--name", default="fitted-law", help="name of the fitted material")
-    parser.add_argument("--depth-min-cm", type=float, default=3.0, help="shallowest centre depth")
-    parser.add_argument("--depth-max-cm", type=float, default=12.0, help="deepest centre depth")
     parser.add_argument(
-        "--steady-fraction", type=float, default=0.5, help="steady part of horizontal drags"
+        "--depth-min-cm",
+        type=float,
+        default=DEFAULT_DEPTH_WINDOW[0] / CM,
+        help="shallowest centre depth",
+    )
+    parser.add_argument(
+        "--depth-max-cm",
+        type=float,
+        default=DEFAULT_DEPTH_WINDOW[1] / CM,
+        help="deepest centre depth",
+    )
+    parser.add_argument(
+        "--steady-fraction",
+        type=float,
+        default=DEFAULT_STEADY_FRACTION,
+        help="steady part of horizontal drags",
     )
     parser.add_argument("--bootstrap", type=int, default=1000, help="bootstrap resamples")
     parser.add_argument("--seed", type=int, default=0, help="bootstrap seed")
@@ -82,7 +96,7 @@ def _summary(fit):
     return "\n".join(lines)
 
 
-def _write_report(folder, data, table, fit):
+def _write_report(folder, data, table, fit, settings):
     from terradyn.plotting import fitting as figures
     from terradyn.plotting._backend import save
 
@@ -101,6 +115,7 @@ def _write_report(folder, data, table, fit):
             table,
             attack_angle=shown.attack_angle,
             intrusion_angle=shown.intrusion_angle,
+            **settings,
         ),
         folder / "stress_vs_depth.png",
     )
@@ -118,17 +133,19 @@ def run(args):
         data = experiments.read(args.data, nan=args.nan)
     for warning in caught:
         print(f"terradyn: warning: {warning.message}", file=sys.stderr)
-    table = fitting.alpha_table(
-        data,
-        depth_window=(args.depth_min_cm * CM, args.depth_max_cm * CM),
-        steady_fraction=args.steady_fraction,
-    )
+    # the same settings for the fit and for the report's stress figure
+    settings = {
+        "depth_window": (args.depth_min_cm * CM, args.depth_max_cm * CM),
+        "steady_fraction": args.steady_fraction,
+        "subtract_rod": True,
+    }
+    table = fitting.alpha_table(data, **settings)
     fit = fitting.fit_law(
         table, _terms(args.terms), bootstrap=args.bootstrap, seed=args.seed, name=args.name
     )
     if args.report:
         with report_folder(args.report) as folder:
-            _write_report(folder, data, table, fit)
+            _write_report(folder, data, table, fit, settings)
             fit.material.save(output)
     else:
         fit.material.save(output)
