@@ -52,3 +52,35 @@ def test_angles_equal_to_1e_9_rad_are_one_cell_as_in_the_rod_pairing(small):
     assert table.attack_angle[0] == first.attack_angle
     plain = td.fitting.alpha_table(small)
     np.testing.assert_array_equal(table.repeats["alpha_z"], plain.repeats["alpha_z"])
+
+
+def test_per_trial_standard_errors_are_stored_and_written(small, tmp_path):
+    table = td.fitting.alpha_table(small)
+    for j, trial in enumerate(sorted(small.plates(), key=lambda t: t.repeat)):
+        depth, stress = td.fitting.plate_stress(small, trial)
+        inside = (depth >= 0.03) & (depth <= 0.12)  # the default window
+        line = td.fitting.fit_line(depth[inside], stress[inside] * [-1.0, 1.0])
+        assert table.repeats["alpha_x_standard_error"][0, j] == line.slope_error[0]
+        assert table.repeats["alpha_z_standard_error"][0, j] == line.slope_error[1]
+        assert table.repeats["intercept_x_standard_error"][0, j] == line.intercept_error[0]
+        assert table.repeats["intercept_z_standard_error"][0, j] == line.intercept_error[1]
+        assert line.slope_error[1] > 0
+    path = table.save(tmp_path / "alpha.csv")
+    header = path.read_text().splitlines()[len(table.metadata) + 1].split(",")
+    assert {"alpha_x_standard_error_repeats_N_cm3", "intercept_z_standard_error_repeats_Pa",
+            "alpha_z_standard_error_N_cm3"} <= set(header)  # fmt: skip
+    again = td.fitting.read_alpha_table(path)
+    for name in ("alpha_z_standard_error", "intercept_x_standard_error"):
+        np.testing.assert_allclose(again.repeats[name], table.repeats[name], rtol=1e-9)
+
+
+def test_a_table_written_without_standard_errors_reads_back(tmp_path):
+    path = tmp_path / "old.csv"
+    path.write_text(
+        "# terradyn alpha table, version 1\n"
+        "beta_deg,gamma_deg,n_trials,alpha_x_repeats_N_cm3,alpha_z_repeats_N_cm3\n"
+        "0,90,2,0;0,0.25;0.26\n"
+    )
+    table = td.fitting.read_alpha_table(path)
+    assert "alpha_z_standard_error" not in table.repeats
+    np.testing.assert_allclose(table.alpha_z, [0.255e6])

@@ -13,7 +13,8 @@ Per plate trial (Kerimoglu et al., Methods; ``reference/literature.md`` s. 1):
    depth (the study fills its container to 17 cm); a window in the manifest
    row overrides it for that trial;
 5. a straight line of stress against depth: the slope is ``alpha`` and the
-   intercept a cohesive offset, both with standard errors and R^2.
+   intercept a cohesive offset, both with standard errors (kept per trial in
+   the table as ``alpha_x_standard_error`` etc.) and R^2.
 
 Horizontal drags (``gamma = 0``) are handled as in the study (and Li et al.
 2013): per drag, the steady-state stress is the mean over the last
@@ -32,7 +33,7 @@ import numpy as np
 
 from terradyn.experiments.dataset import ExperimentDataset, grid_key
 from terradyn.fitting.lines import fit_line
-from terradyn.fitting.table import AlphaTable
+from terradyn.fitting.table import QUANTITIES, AlphaTable
 
 __all__ = [
     "DEFAULT_DEPTH_WINDOW",
@@ -227,14 +228,7 @@ def alpha_table(
     width = max(len(units[c]) for c in cells)
     repeats = {
         name: np.full((len(cells), width), np.nan)
-        for name in (
-            "alpha_x",
-            "alpha_z",
-            "intercept_x",
-            "intercept_z",
-            "r_squared_x",
-            "r_squared_z",
-        )
+        for name in QUANTITIES
     }
     for i, cell in enumerate(cells):
         for j, repeat in enumerate(sorted(units[cell])):
@@ -242,6 +236,10 @@ def alpha_table(
             repeats["alpha_x"][i, j], repeats["alpha_z"][i, j] = line.slope
             repeats["intercept_x"][i, j], repeats["intercept_z"][i, j] = line.intercept
             repeats["r_squared_x"][i, j], repeats["r_squared_z"][i, j] = line.r_squared
+            errors = (line.slope_error, line.intercept_error)
+            for prefix, error in zip(("alpha", "intercept"), errors, strict=True):
+                repeats[f"{prefix}_x_standard_error"][i, j] = error[0]
+                repeats[f"{prefix}_z_standard_error"][i, j] = error[1]
     metadata = {
         "data_sha256": data.sha256,
         "source": data.source or "in-memory dataset",

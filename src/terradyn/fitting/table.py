@@ -15,10 +15,16 @@ CSV format (version 1), written atomically::
 
     # terradyn alpha table, version 1
     # <key>: <value>            (metadata: data_sha256, depth window, ...)
-    beta_deg,gamma_deg,alpha_x_N_cm3,alpha_z_N_cm3,alpha_x_std_N_cm3,...,n_trials,
-    alpha_x_repeats_N_cm3,alpha_z_repeats_N_cm3,intercept_x_repeats_Pa,...
+    beta_deg,gamma_deg,alpha_x_N_cm3,alpha_x_std_N_cm3,alpha_z_N_cm3,...,n_trials,
+    alpha_x_repeats_N_cm3,alpha_z_repeats_N_cm3,intercept_x_repeats_Pa,...,
+    alpha_x_standard_error_repeats_N_cm3,...,intercept_z_standard_error_repeats_Pa
 
-Repeat columns hold the values of each repeat separated by ``;``.
+Two columns (mean over repeats, ``_std`` over repeats) per quantity of
+:data:`QUANTITIES`, then ``n_trials``, then one ``_repeats`` column per
+quantity holding the values of each repeat separated by ``;``.  The
+per-trial standard errors of the slope and intercept of each line fit
+(``*_standard_error``) are stored per repeat like the slopes themselves.
+Tables written before they existed read back without them.
 """
 
 from __future__ import annotations
@@ -46,6 +52,10 @@ QUANTITIES = {
     "intercept_z": ("Pa", 1.0),
     "r_squared_x": ("", 1.0),
     "r_squared_z": ("", 1.0),
+    "alpha_x_standard_error": ("N_cm3", N_PER_CM3),
+    "alpha_z_standard_error": ("N_cm3", N_PER_CM3),
+    "intercept_x_standard_error": ("Pa", 1.0),
+    "intercept_z_standard_error": ("Pa", 1.0),
 }
 _HEADER_LINE = "# terradyn alpha table, version 1"
 
@@ -76,8 +86,11 @@ class AlphaTable:
         ``beta`` and ``gamma`` of each cell [rad].
     repeats : Mapping of str to numpy.ndarray, shape (c, r)
         Per-repeat ``alpha_x``, ``alpha_z`` [N/m^3], ``intercept_x``,
-        ``intercept_z`` [Pa] and ``r_squared_x``, ``r_squared_z`` [-]
-        (see :data:`QUANTITIES`), NaN-padded where a cell has fewer repeats.
+        ``intercept_z`` [Pa], ``r_squared_x``, ``r_squared_z`` [-] and the
+        standard errors of each trial's line fit ``alpha_x_standard_error``,
+        ``alpha_z_standard_error`` [N/m^3], ``intercept_x_standard_error``,
+        ``intercept_z_standard_error`` [Pa] (see :data:`QUANTITIES`),
+        NaN-padded where a cell has fewer repeats.
         Only ``alpha_x`` and ``alpha_z`` are required.
     metadata : Mapping
         Where the table comes from (``data_sha256``, the depth window, ...).
