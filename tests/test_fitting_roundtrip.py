@@ -81,6 +81,12 @@ def test_noisy_round_trip_within_tolerance(demo_law):
     assert fit.cohesion == pytest.approx(cohesion, rel=0.1)
     assert 0 < fit.cohesion_error < 30.0
     assert abs(fit.cohesion - cohesion) < 3 * fit.cohesion_error
+    # the bootstrap interval (95 %) holds the estimate and the truth, and is wider than
+    # +-1 classical standard error (x and z intercepts of a cell share their trials)
+    low, high = fit.cohesion_interval
+    assert low < fit.cohesion < high and low < cohesion < high
+    assert high - low > 2 * fit.cohesion_error
+    assert fit.material.provenance["cohesion_confidence_interval_Pa"] == [low, high]
     assert fit.material.cohesion == pytest.approx(fit.cohesion)
     assert fit.material.provenance["cohesion_Pa"] == pytest.approx(fit.cohesion)
     assert fit.material.provenance["cohesion_standard_error_Pa"] == pytest.approx(
@@ -94,6 +100,10 @@ def test_noise_free_cohesion_round_trip_is_exact(demo_law):
     )
     fit = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=0)
     assert fit.cohesion == pytest.approx(250.0, abs=0.05)
+    assert all(math.isnan(v) for v in fit.cohesion_interval)  # bootstrap=0: no interval
+    # without noise or scatter every resample is the same table: the interval is a point
+    resampled = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=20)
+    assert resampled.cohesion_interval == pytest.approx((250.0, 250.0), abs=0.05)
     no = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=0, cohesion=False)
     assert no.material.cohesion == 0.0 and math.isnan(no.cohesion)
 

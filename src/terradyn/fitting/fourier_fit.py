@@ -113,9 +113,15 @@ class FitResult:
     bootstrap : numpy.ndarray, shape (b, k)
         The bootstrap coefficients [N/m^3] (empty with ``bootstrap=0``).
     cohesion, cohesion_error : float
-        Least-squares cohesion from the intercepts and its standard error
-        [Pa] (NaN when not estimated); ``material.cohesion`` is this value,
-        or 0 when it is NaN or negative (the provenance says so).
+        Least-squares cohesion from the intercepts and its classical standard
+        error [Pa] (NaN when not estimated); ``material.cohesion`` is this
+        value, or 0 when it is NaN or negative (the provenance says so).  The
+        classical error treats the 2c intercepts as independent; the x and z
+        intercepts of a cell share their trials, so prefer the interval.
+    cohesion_interval : (float, float)
+        Bootstrap percentile interval of the cohesion at ``confidence`` [Pa]
+        (the same resamples of whole trials as the coefficients; NaN without
+        bootstrap).
     """
 
     material: Material
@@ -135,10 +141,13 @@ class FitResult:
     bootstrap: np.ndarray = field(repr=False)
     cohesion: float = float("nan")
     cohesion_error: float = float("nan")
+    cohesion_interval: tuple = (float("nan"), float("nan"))
 
     def __post_init__(self):
         object.__setattr__(self, "cohesion", float(self.cohesion))
         object.__setattr__(self, "cohesion_error", float(self.cohesion_error))
+        interval = tuple(float(v) for v in self.cohesion_interval)
+        object.__setattr__(self, "cohesion_interval", interval)
         for name in ("coefficients", "standard_errors"):
             values = {k: float(v) for k, v in getattr(self, name).items()}
             object.__setattr__(self, name, MappingProxyType(values))
@@ -172,23 +181,43 @@ def _component_fit(terms, table, values, name):
     return coefficients, errors, residual, np.linalg.pinv(matrix)
 
 
-def _bootstrap_means(table, resamples, rng):
-    """Rescaled-bootstrap cell means, shape (b, c, 2)."""
-    values = np.stack([table.repeats["alpha_x"], table.repeats["alpha_z"]], -1)  # (c, r, 2)
+def _bootstrap_means(table, resamples, rng, names=("alpha_x", "alpha_z")):
+    """Rescaled-bootstrap cell means of ``names``, shape (b, c, len(names)); the same
+    draw of whole trials for every quantity."""
+    values = np.stack([table.repeats[name] for name in names], -1)  # (c, r, q)
     # valid repeats first in every cell (the NaN padding may sit anywhere; AlphaTable
     # guarantees that alpha_x and alpha_z are missing together)
-    order = np.argsort(np.isnan(values[..., 0]), axis=1, kind="stable")  # (c, r)
+    order = np.argsort(np.isnan(table.repeats["alpha_x"]), axis=1, kind="stable")  # (c, r)
     values = np.take_along_axis(values, order[..., None], axis=1)
     counts = table.trial_count  # (c,)
     width = values.shape[1]
     draw = np.floor(rng.random((resamples, len(table), width)) * counts[:, None]).astype(int)
-    picked = np.take_along_axis(values[None], draw[..., None], axis=2)  # (b, c, r, 2)
+    picked = np.take_along_axis(values[None], draw[..., None], axis=2)  # (b, c, r, q)
     used = (np.arange(width)[None, :] < counts[:, None])[None, :, :, None]
     means = np.sum(np.where(used, picked, 0.0), axis=2) / counts[None, :, None]
-    centre = np.nanmean(values, axis=1)  # (c, 2)
+    centre = np.nanmean(values, axis=1)  # (c, q)
     with np.errstate(divide="ignore", invalid="ignore"):
         inflate = np.where(counts > 1, np.sqrt(counts / np.maximum(counts - 1, 1)), 0.0)
     return centre + inflate[None, :, None] * (means - centre)
+
+
+def _bootstrap_cohesion(means, fits, vertical, horizontal, table):
+    """Cohesion of every bootstrap resample, shape (b,): the resampled coefficients'
+    alpha against the resampled intercepts (columns 2 and 3 of ``means``)."""
+    count = means.shape[0]
+    fitted = np.zeros((count, len(table), 2))
+    scale = np.zeros(count)
+    for index, terms, key in ((0, horizontal, "x"), (1, vertical, "z")):
+        if not terms:
+            continue
+        coefficients = means[..., index] @ fits[key][3].T  # (b, k)
+        design = design_matrix(terms, table.attack_angle, table.intrusion_angle)  # (c, k)
+        fitted[..., index] = coefficients @ design.T
+        if key == "z":
+            scale = coefficients @ design_matrix(terms, 0.0, np.pi / 2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = fitted / scale[:, None, None]
+        return np.sum(u * means[..., 2:4], axis=(1, 2)) / np.sum(u * u, axis=(1, 2))
 
 
 def _r_squared(residual, values):
@@ -285,9 +314,16 @@ def fit_law(
     rmse = float(np.sqrt(sum(rss[k] for k in used) / (cells * len(used))))
     samples = np.zeros((0, len(ordered)))
     intervals = {t: (float("nan"), float("nan")) for t in ordered}
+    estimate_cohesion = bool(cohesion) and all(
+        name in table.repeats for name in ("intercept_x", "intercept_z")
+    )
+    cohesion_interval = (float("nan"), float("nan"))
     if bootstrap:
         rng = np.random.default_rng(seed)
-        means = _bootstrap_means(table, bootstrap, rng)  # (b, c, 2)
+        names = ["alpha_x", "alpha_z"]
+        if estimate_cohesion:
+            names += ["intercept_x", "intercept_z"]
+        means = _bootstrap_means(table, bootstrap, rng, names)  # (b, c, 2 or 4)
         columns = {}
         if vertical:
             columns.update(zip(vertical, (means[..., 1] @ fits["z"][3].T).T, strict=True))
@@ -297,9 +333,15 @@ def fit_law(
         tail = 100 * (1 - confidence) / 2
         low, high = np.percentile(samples, [tail, 100 - tail], axis=0)
         intervals = {t: (float(a), float(b)) for t, a, b in zip(ordered, low, high, strict=True)}
+        if estimate_cohesion:
+            resampled = _bootstrap_cohesion(means, fits, vertical, horizontal, table)
+            if np.isfinite(resampled).all():
+                cohesion_interval = tuple(
+                    float(v) for v in np.percentile(resampled, [tail, 100 - tail])
+                )
     law = FourierLaw(ordered, np.array([coefficients[t] for t in ordered]))
     cohesion_estimate, cohesion_error = float("nan"), float("nan")
-    if cohesion and "intercept_x" in table.repeats and "intercept_z" in table.repeats:
+    if estimate_cohesion:
         fitted = np.broadcast_to(law.alpha(table.attack_angle, table.intrusion_angle), (2, cells))
         cohesion_estimate, cohesion_error = fit_cohesion(
             np.concatenate([table.intercept_x, table.intercept_z]),
@@ -332,6 +374,9 @@ def fit_law(
         },
         "cohesion_Pa": None if np.isnan(cohesion_estimate) else cohesion_estimate,
         "cohesion_standard_error_Pa": None if np.isnan(cohesion_error) else cohesion_error,
+        "cohesion_confidence_interval_Pa": (
+            None if np.isnan(cohesion_interval[0]) else list(cohesion_interval)
+        ),
         "cohesion_method": (
             "least squares of the cell-mean intercepts (x and z) on fitted alpha / "
             "alpha_z(0, 90 deg): the extra-depth model of terradyn.Material.cohesion"
@@ -374,4 +419,5 @@ def fit_law(
         bootstrap=samples,
         cohesion=cohesion_estimate,
         cohesion_error=cohesion_error,
+        cohesion_interval=cohesion_interval,
     )
