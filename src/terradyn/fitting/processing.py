@@ -13,7 +13,8 @@ Per plate trial (Kerimoglu et al., Methods; ``reference/literature.md`` s. 1):
    depth (the study fills its container to 17 cm); a window in the manifest
    row overrides it for that trial;
 5. a straight line of stress against depth: the slope is ``alpha`` and the
-   intercept a cohesive offset, both with standard errors and R^2.
+   intercept a cohesive offset, both with standard errors (kept per trial in
+   the table as ``alpha_x_standard_error`` etc.) and R^2.
 
 Horizontal drags (``gamma = 0``) are handled as in the study (and Li et al.
 2013): per drag, the steady-state stress is the mean over the last
@@ -30,9 +31,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from terradyn.experiments.dataset import ExperimentDataset
+from terradyn.experiments.dataset import ExperimentDataset, grid_key
 from terradyn.fitting.lines import fit_line
-from terradyn.fitting.table import AlphaTable
+from terradyn.fitting.table import QUANTITIES, AlphaTable
 
 __all__ = [
     "DEFAULT_DEPTH_WINDOW",
@@ -171,7 +172,9 @@ def alpha_table(
     ------
     ValueError
         Naming the trial: too few samples in the window, rod-only runs that
-        do not cover it, a drag repeat with fewer than two drag depths.
+        do not cover it, a drag repeat with fewer than two drag depths, two
+        plate trials with the same (beta, gamma, drag depth) and repeat (both
+        ids named).
     """
     if not isinstance(data, ExperimentDataset):
         raise TypeError(f"data: expected an ExperimentDataset, got {type(data).__name__}")
@@ -183,10 +186,27 @@ def alpha_table(
     steady_fraction = float(steady_fraction)
     if not 0 < steady_fraction <= 1:
         raise ValueError(f"steady_fraction: expected a value in (0, 1], got {steady_fraction}")
-    units = {}  # (beta, gamma) -> {repeat: LineFit}
-    drags = {}  # (beta, repeat) -> [(depth, stress)]
+    units = {}  # cell key (beta, gamma) -> {repeat: LineFit}
+    angles = {}  # cell key -> (beta, gamma) [rad] of its first trial
+    drags = {}  # (cell key, repeat) -> [(depth, stress, trial)]
+    seen = {}  # (cell key, repeat, drag depth key) -> trial id
     for trial in data.plates():
-        cell = (trial.attack_angle, trial.intrusion_angle)
+        # cells keyed as the rod pairing keys them (grid_key: angles rounded to 1e-9 rad)
+        beta_key, gamma_key, depth_key = grid_key(
+            trial.attack_angle, trial.intrusion_angle, trial.drag_depth
+        )
+        cell = (beta_key, gamma_key)
+        angles.setdefault(cell, (trial.attack_angle, trial.intrusion_angle))
+        unit = (cell, trial.repeat, depth_key)
+        if unit in seen:
+            where = "" if depth_key is None else f", drag depth {depth_key * 100:g} cm"
+            raise ValueError(
+                f"data: plate trials {seen[unit]!r} and {trial.trial_id!r} are both repeat "
+                f"{trial.repeat} at beta = {np.degrees(trial.attack_angle):g} deg, gamma = "
+                f"{np.degrees(trial.intrusion_angle):g} deg{where}; expected one trial per "
+                "cell and repeat (renumber the repeats)"
+            )
+        seen[unit] = trial.trial_id
         if trial.is_drag:
             stress = _steady_stress(data, trial, steady_fraction, subtract_rod)
             drags.setdefault((cell, trial.repeat), []).append((trial.drag_depth, stress, trial))
@@ -198,7 +218,7 @@ def alpha_table(
         if np.unique(depths).size < 2:
             names = [p[2].trial_id for p in points]
             raise ValueError(
-                f"horizontal drag repeat {repeat} at beta = {np.degrees(cell[0]):g} deg: "
+                f"horizontal drag repeat {repeat} at beta = {np.degrees(angles[cell][0]):g} deg: "
                 f"trials {names} cover fewer than two drag depths"
             )
         units.setdefault(cell, {})[repeat] = fit_line(depths, np.array([p[1] for p in points]))
@@ -208,14 +228,7 @@ def alpha_table(
     width = max(len(units[c]) for c in cells)
     repeats = {
         name: np.full((len(cells), width), np.nan)
-        for name in (
-            "alpha_x",
-            "alpha_z",
-            "intercept_x",
-            "intercept_z",
-            "r_squared_x",
-            "r_squared_z",
-        )
+        for name in QUANTITIES
     }
     for i, cell in enumerate(cells):
         for j, repeat in enumerate(sorted(units[cell])):
@@ -223,6 +236,10 @@ def alpha_table(
             repeats["alpha_x"][i, j], repeats["alpha_z"][i, j] = line.slope
             repeats["intercept_x"][i, j], repeats["intercept_z"][i, j] = line.intercept
             repeats["r_squared_x"][i, j], repeats["r_squared_z"][i, j] = line.r_squared
+            errors = (line.slope_error, line.intercept_error)
+            for prefix, error in zip(("alpha", "intercept"), errors, strict=True):
+                repeats[f"{prefix}_x_standard_error"][i, j] = error[0]
+                repeats[f"{prefix}_z_standard_error"][i, j] = error[1]
     metadata = {
         "data_sha256": data.sha256,
         "source": data.source or "in-memory dataset",
@@ -232,5 +249,8 @@ def alpha_table(
         "rod_subtracted": "true" if subtract_rod else "false",
     }
     return AlphaTable(
-        np.array([c[0] for c in cells]), np.array([c[1] for c in cells]), repeats, metadata
+        np.array([angles[c][0] for c in cells]),
+        np.array([angles[c][1] for c in cells]),
+        repeats,
+        metadata,
     )
