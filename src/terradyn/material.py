@@ -8,23 +8,12 @@ from types import MappingProxyType
 
 import numpy as np
 
+from terradyn.checks import positive
+
 __all__ = ["EARTH_GRAVITY", "Material"]
 
 #: standard gravity at which the published laws were measured [m/s^2]
 EARTH_GRAVITY = 9.81
-
-
-def _finite(value, name, *, positive):
-    if isinstance(value, bool):
-        raise TypeError(f"{name}: expected a number, got {value!r}")
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name}: expected a number, got {value!r}") from None
-    if not np.isfinite(value) or (value <= 0 if positive else value < 0):
-        expected = "a positive finite number" if positive else "a finite number >= 0"
-        raise ValueError(f"{name}: expected {expected}, got {value}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -87,8 +76,10 @@ class Material:
         for name in ("density", "inertia_coefficient"):
             value = getattr(self, name)
             if value is not None:
-                object.__setattr__(self, name, _finite(value, name, positive=True))
-        object.__setattr__(self, "cohesion", _finite(self.cohesion, "cohesion", positive=False))
+                object.__setattr__(self, name, positive(value, name))
+        object.__setattr__(
+            self, "cohesion", positive(self.cohesion, "cohesion", unit="Pa", allow_zero=True)
+        )
         object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
 
     def __reduce__(self):

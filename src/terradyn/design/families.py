@@ -39,22 +39,13 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from terradyn.checks import positive
 from terradyn.conventions import CM
 from terradyn.geometry.elements import Elements
 
 __all__ = ["FootpadFamily", "default_family", "enclosed_area"]
 
 _DENSE_PER_ELEMENT = 4  # dense samples per bottom element for the arc-length resampling
-
-
-def _positive(value, name):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name}: expected a number [m], got {value!r}") from None
-    if not np.isfinite(value) or value <= 0:
-        raise ValueError(f"{name}: expected a positive finite value [m], got {value}")
-    return value
 
 
 def _float_tuple(values, name):
@@ -125,11 +116,11 @@ class FootpadFamily:
     top_elements: int = 1
 
     def __post_init__(self):
-        length = _positive(self.length, "length")
-        depth = _positive(self.depth, "depth")
+        length = positive(self.length, "length", unit="m")
+        depth = positive(self.depth, "depth", unit="m")
         columns = _float_tuple(self.columns, "columns")
         levels = _float_tuple(self.levels, "levels")
-        width = _positive(self.width, "width")
+        width = positive(self.width, "width", unit="m")
         n_elements = _count(self.n_elements, "n_elements", 2)
         top_elements = _count(self.top_elements, "top_elements", 1)
         if not columns:

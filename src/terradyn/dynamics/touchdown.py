@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from terradyn.checks import positive
 from terradyn.forces3d import element_stresses_3d
 from terradyn.geometry3d.elements import Elements3D
 from terradyn.gravity import at_gravity, surface_gravity
@@ -48,19 +49,6 @@ from terradyn.simulate3d import _warn_froude, froude_number, medium_parameters
 __all__ = ["LanderLeg", "Touchdown", "touchdown"]
 
 _SAMPLES = 400  # history samples per integrated phase
-
-
-def _positive(value, name, *, allow_zero=False):
-    if isinstance(value, bool):
-        raise TypeError(f"{name}: expected a number, got {value!r}")
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name}: expected a number, got {value!r}") from None
-    if not np.isfinite(value) or value < 0 or (value == 0 and not allow_zero):
-        expected = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{name}: expected a finite value {expected}, got {value}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -85,16 +73,20 @@ class LanderLeg:
     stroke: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "mass", _positive(self.mass, "mass"))
+        object.__setattr__(self, "mass", positive(self.mass, "mass", unit="kg"))
         if not isinstance(self.footpad, Elements3D):
             raise TypeError(
                 f"footpad: expected terradyn.geometry3d.Elements3D, got {type(self.footpad)}"
             )
         if self.footpad.batch_shape != ():
             raise ValueError(f"footpad: expected a single body, got {self.footpad.batch_shape}")
-        object.__setattr__(self, "stroke", _positive(self.stroke, "stroke", allow_zero=True))
+        object.__setattr__(
+            self, "stroke", positive(self.stroke, "stroke", unit="m", allow_zero=True)
+        )
         if self.crush_force is not None:
-            object.__setattr__(self, "crush_force", _positive(self.crush_force, "crush_force"))
+            object.__setattr__(
+                self, "crush_force", positive(self.crush_force, "crush_force", unit="N")
+            )
             if self.stroke == 0:
                 raise ValueError("stroke: a crushable leg needs a stroke > 0 [m]")
 
@@ -320,7 +312,7 @@ def touchdown(
             "velocity: the crushable-stroke model is for vertical touchdown; "
             f"got a horizontal part {velocity[:2].tolist()} m/s"
         )
-    max_time = _positive(max_time, "max_time")
+    max_time = positive(max_time, "max_time", unit="s")
     g = material.gravity if gravity is None else surface_gravity(gravity)
     medium = at_gravity(material, g)
     law, cohesion, inertial, _ = medium_parameters(medium, inertia=inertia)

@@ -380,7 +380,8 @@ def fit_law(
         "cohesion_method": (
             "least squares of the cell-mean intercepts (x and z) on fitted alpha / "
             "alpha_z(0, 90 deg): the extra-depth model of terradyn.Material.cohesion"
-            if cohesion else "not estimated (cohesion=False)"
+            if cohesion
+            else "not estimated (cohesion=False)"
         ),
         "cohesion_in_material_Pa": material_cohesion,
         "bootstrap": {"resamples": bootstrap, "seed": seed, "confidence": confidence},

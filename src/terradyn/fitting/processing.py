@@ -226,10 +226,7 @@ def alpha_table(
         raise ValueError("data: the dataset has no plate trials")
     cells = sorted(units, key=lambda c: (c[1], c[0]))
     width = max(len(units[c]) for c in cells)
-    repeats = {
-        name: np.full((len(cells), width), np.nan)
-        for name in QUANTITIES
-    }
+    repeats = {name: np.full((len(cells), width), np.nan) for name in QUANTITIES}
     for i, cell in enumerate(cells):
         for j, repeat in enumerate(sorted(units[cell])):
             line = units[cell][repeat]

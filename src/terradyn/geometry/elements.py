@@ -6,13 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from terradyn.checks import readonly
+
 __all__ = ["Elements", "stack", "tangents_of"]
-
-
-def _readonly(array):
-    array = np.array(array, dtype=float)
-    array.setflags(write=False)
-    return array
 
 
 def tangents_of(normals):
@@ -64,7 +60,7 @@ class Elements:
     two_sided: bool = False
 
     def __post_init__(self):
-        centres, normals, lengths = map(_readonly, (self.centres, self.normals, self.lengths))
+        centres, normals, lengths = map(readonly, (self.centres, self.normals, self.lengths))
         if centres.ndim < 2 or centres.shape[-1] != 2:
             raise ValueError(f"centres: expected shape (..., n, 2), got {centres.shape}")
         if normals.shape != centres.shape:

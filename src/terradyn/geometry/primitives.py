@@ -9,16 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from terradyn.checks import positive
 from terradyn.geometry.profiles import outline, polyline
 
 __all__ = ["arc", "box", "curved_plate", "cylinder", "plate", "wedge"]
-
-
-def _positive(value, name):
-    value = float(value)
-    if not np.isfinite(value) or value <= 0:
-        raise ValueError(f"{name}: expected a positive finite value, got {value}")
-    return value
 
 
 def plate(*, length, width, attack_angle=0.0, n_elements=10):
@@ -40,7 +34,7 @@ def plate(*, length, width, attack_angle=0.0, n_elements=10):
     Elements
         Two-sided (a thin plate leads on whichever side faces its motion).
     """
-    length = _positive(length, "length")
+    length = positive(length, "length")
     attack_angle = float(attack_angle)
     if not np.isfinite(attack_angle):
         raise ValueError(f"attack_angle: expected a finite angle [rad], got {attack_angle}")
@@ -61,7 +55,7 @@ def wedge(*, length, height, width, n_elements=30):
     n_elements : int, optional
         Elements around the outline.
     """
-    length, height = _positive(length, "length"), _positive(height, "height")
+    length, height = positive(length, "length"), positive(height, "height")
     points = [[0.0, -height], [length / 2, 0.0], [-length / 2, 0.0]]
     return outline(points, width=width, n_elements=n_elements)
 
@@ -69,7 +63,7 @@ def wedge(*, length, height, width, n_elements=30):
 def box(*, length, height, width, n_elements=40):
     """A closed rectangle ``length`` long and ``height`` tall, bottom at z = 0,
     centred on x = 0."""
-    length, height = _positive(length, "length"), _positive(height, "height")
+    length, height = positive(length, "length"), positive(height, "height")
     half = length / 2
     points = [[-half, 0.0], [half, 0.0], [half, height], [-half, height]]
     return outline(points, width=width, n_elements=n_elements)
@@ -78,7 +72,7 @@ def box(*, length, height, width, n_elements=40):
 def arc(*, radius, start_angle, end_angle, width, n_elements=30):
     """A thin open circular arc about the origin from ``start_angle`` to
     ``end_angle`` [rad] (counter-clockwise from +x)."""
-    radius = _positive(radius, "radius")
+    radius = positive(radius, "radius")
     if not (np.isfinite(start_angle) and np.isfinite(end_angle)) or start_angle == end_angle:
         raise ValueError("start_angle, end_angle: expected two different finite angles [rad]")
     angles = np.linspace(start_angle, end_angle, int(n_elements) + 1)
@@ -87,7 +81,7 @@ def arc(*, radius, start_angle, end_angle, width, n_elements=30):
 
 def cylinder(*, radius, width, n_elements=64):
     """A closed circle of ``radius`` about the origin (a cylinder's section)."""
-    radius = _positive(radius, "radius")
+    radius = positive(radius, "radius")
     if int(n_elements) < 3:
         raise ValueError(f"n_elements: expected at least 3, got {n_elements}")
     angles = np.linspace(0.0, 2 * np.pi, int(n_elements), endpoint=False)
@@ -110,7 +104,7 @@ def curved_plate(*, chord, sagitta, width, attack_angle=0.0, n_elements=30):
     n_elements : int, optional
         Number of elements (the powder study used 30).
     """
-    chord = _positive(chord, "chord")
+    chord = positive(chord, "chord")
     sagitta = float(sagitta)
     if not np.isfinite(sagitta) or sagitta == 0 or abs(sagitta) > chord / 2:
         raise ValueError(f"sagitta: expected 0 < |sagitta| <= chord/2, got {sagitta}")

@@ -6,13 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from terradyn.checks import readonly
+
 __all__ = ["Elements3D", "concatenate"]
-
-
-def _readonly(array):
-    array = np.array(array, dtype=float)
-    array.setflags(write=False)
-    return array
 
 
 @dataclass(frozen=True)
@@ -57,7 +53,7 @@ class Elements3D:
     vertices: np.ndarray | None = None
 
     def __post_init__(self):
-        centres, normals, areas = map(_readonly, (self.centres, self.normals, self.areas))
+        centres, normals, areas = map(readonly, (self.centres, self.normals, self.areas))
         if centres.ndim < 2 or centres.shape[-1] != 3:
             raise ValueError(f"centres: expected shape (..., n, 3), got {centres.shape}")
         if normals.shape != centres.shape:
@@ -81,7 +77,7 @@ class Elements3D:
         object.__setattr__(self, "areas", areas)
         object.__setattr__(self, "closed", bool(self.closed))
         if self.vertices is not None:
-            vertices = _readonly(self.vertices)
+            vertices = readonly(self.vertices)
             if vertices.ndim != 2 or vertices.shape[1] != 3 or not np.isfinite(vertices).all():
                 raise ValueError(
                     f"vertices: expected finite points of shape (m, 3), got {vertices.shape}"

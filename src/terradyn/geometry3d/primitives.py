@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from terradyn.checks import positive
 from terradyn.geometry3d.mesh import from_triangles
 
 __all__ = [
@@ -22,16 +23,6 @@ __all__ = [
     "revolution_mesh",
     "sphere",
 ]
-
-
-def _positive(value, name):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name}: expected a number [m], got {value!r}") from None
-    if not np.isfinite(value) or value <= 0:
-        raise ValueError(f"{name}: expected a positive finite value [m], got {value}")
-    return value
 
 
 def _count(value, name, minimum):
@@ -121,7 +112,7 @@ def cylinder(*, radius, height, n_around=48, n_radial=4, n_height=4):
     -------
     Elements3D
     """
-    radius, height = _positive(radius, "radius"), _positive(height, "height")
+    radius, height = positive(radius, "radius", unit="m"), positive(height, "height", unit="m")
     n_radial = _count(n_radial, "n_radial", 1)
     n_height = _count(n_height, "n_height", 1)
     r, z = _profile(
@@ -142,7 +133,7 @@ def disk(*, diameter, thickness=0.01, n_around=48, n_radial=4):
     >>> round(float(pad.areas[bottom].sum()), 6)      # 32 sin(2 pi/64) 0.1^2 [m^2]
     0.031365
     """
-    diameter = _positive(diameter, "diameter")
+    diameter = positive(diameter, "diameter", unit="m")
     return cylinder(
         radius=diameter / 2, height=thickness, n_around=n_around, n_radial=n_radial, n_height=1
     )
@@ -156,7 +147,7 @@ def cone(*, radius, height, n_around=48, n_height=8, apex="down"):
     -------
     Elements3D
     """
-    radius, height = _positive(radius, "radius"), _positive(height, "height")
+    radius, height = positive(radius, "radius", unit="m"), positive(height, "height", unit="m")
     n_height = _count(n_height, "n_height", 1)
     if apex == "down":
         r, z = _profile(
@@ -180,7 +171,7 @@ def sphere(*, radius, n_around=48, n_rings=24):
     -------
     Elements3D
     """
-    radius = _positive(radius, "radius")
+    radius = positive(radius, "radius", unit="m")
     n_rings = _count(n_rings, "n_rings", 2)
     polar = np.linspace(0.0, np.pi, n_rings + 1)
     r = radius * np.sin(polar)
@@ -215,8 +206,8 @@ def box_mesh(*, length, width, height, divisions=(4, 4, 4)):
     vertices : numpy.ndarray, shape (m, 3)
     faces : numpy.ndarray of int, shape (f, 3)
     """
-    size = np.array([_positive(length, "length"), _positive(width, "width"),
-                     _positive(height, "height")])  # fmt: skip
+    size = np.array([positive(length, "length", unit="m"), positive(width, "width", unit="m"),
+                     positive(height, "height", unit="m")])  # fmt: skip
     if len(divisions) != 3:
         raise ValueError(f"divisions: expected three counts (nx, ny, nz), got {divisions!r}")
     nx, ny, nz = (_count(d, "divisions", 1) for d in divisions)

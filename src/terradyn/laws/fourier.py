@@ -26,6 +26,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from terradyn.checks import readonly
+
 __all__ = [
     "FULL_TERMS",
     "LI2013_TERMS",
@@ -191,12 +193,6 @@ def _phase_functions(pairs, cos_2b, sin_2b, cos_g, sin_g):
     return out
 
 
-def _readonly(values):
-    array = np.array(values, dtype=float)
-    array.setflags(write=False)
-    return array
-
-
 @dataclass(frozen=True)
 class FourierLaw:
     """A 2D stress law of the Li (2013) Fourier form.
@@ -222,7 +218,7 @@ class FourierLaw:
 
     def __post_init__(self):
         terms = term_set(self.terms)
-        values = _readonly(self.values)
+        values = readonly(self.values)
         if values.shape != (len(terms),):
             raise ValueError(
                 f"values: expected {len(terms)} coefficients for {len(terms)} terms, "

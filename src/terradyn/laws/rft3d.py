@@ -50,6 +50,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from terradyn.checks import readonly
 from terradyn.conventions import VERTICAL_TOLERANCE
 
 __all__ = [
@@ -222,12 +223,6 @@ def friction_cap(alpha, normals, surface_friction):
     return normal_part + tangential * factor
 
 
-def _readonly(values):
-    array = np.array(values, dtype=float)
-    array.setflags(write=False)
-    return array
-
-
 @dataclass(frozen=True)
 class RFT3DLaw:
     """The 3D-RFT law of Agarwal, Goldman and Kamrin (2023).
@@ -268,7 +263,7 @@ class RFT3DLaw:
                 raise ValueError(
                     f"surface_friction: expected a finite value >= 0 or None, got {friction}"
                 )
-        coefficients = _readonly(self.coefficients)
+        coefficients = readonly(self.coefficients)
         if coefficients.shape != (3, 20) or not np.isfinite(coefficients).all():
             raise ValueError(
                 f"coefficients: expected 3 x 20 finite values, got shape {coefficients.shape}"
