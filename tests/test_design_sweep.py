@@ -306,3 +306,18 @@ def test_sweep_keeps_the_materials_cohesion(small_family, tmp_path, workers):
         )
         alone = td.force_vs_depth(body, cohesive, gamma=np.radians(45), depths=spec.depths)
         assert fz[shape] == pytest.approx(alone.force[-1, 1], rel=1e-12)
+
+
+def test_csv_is_streamed_from_the_chunks_and_equals_the_table(small_family, tmp_path):
+    import pyarrow.csv as pcsv
+
+    spec = SweepSpec(small_family, POWDER, gammas=np.radians([20, 90]), n_depths=11)
+    result = sweep(spec, output=tmp_path / "s", csv=True, chunk_size=4)  # several chunks
+    table = pq.read_table(tmp_path / "s" / "sweep.parquet")
+    text = pcsv.read_csv(tmp_path / "s" / "sweep.csv")
+    assert result.chunks_total > 1
+    assert text.column_names == table.column_names
+    assert text.column("shape").to_pylist() == table.column("shape").to_pylist()
+    np.testing.assert_allclose(
+        text.column("fz_N").to_numpy(), table.column("fz_N").to_numpy(), rtol=1e-12
+    )

@@ -461,11 +461,24 @@ def _assemble(directory, spec, ranges, name, kind, metadata):
     return target
 
 
-def _write_csv(table, path):
+def _write_csv(directory, ranges, path):
+    """Stream the chunk files, in order, into one CSV file (atomically), so
+    that memory stays bounded by the chunk size."""
     import pyarrow.csv
 
+    _, pq = _arrow()
     with atomic_path(path) as temporary:
-        pyarrow.csv.write_csv(table.replace_schema_metadata(None), temporary)
+        writer = None
+        try:
+            for index, _, _ in ranges:
+                table = pq.read_table(_chunk_path(directory, index, "chunk"))
+                table = table.replace_schema_metadata(None)
+                if writer is None:
+                    writer = pyarrow.csv.CSVWriter(str(temporary), table.schema)
+                writer.write_table(table)
+        finally:
+            if writer is not None:
+                writer.close()
 
 
 # ---------------------------------------------------------------- runners
@@ -616,12 +629,10 @@ def sweep(
         _assemble(directory, spec, ranges, CURVES_NAME, "curves", metadata)
     table = curves = None
     _, pq = _arrow()
-    if csv or load:
+    if csv:
+        _write_csv(directory, ranges, directory / "sweep.csv")
+    if load:
         table = pq.read_table(table_path)
-        if csv:
-            _write_csv(table, directory / "sweep.csv")
-        if not load:
-            table = None
     if load and spec.keep_curves:
         curves = pq.read_table(directory / CURVES_NAME)
     return SweepResult(spec, table, curves, directory, len(ranges), len(todo), finished)
