@@ -83,6 +83,16 @@ class OptimizationResult:
         return bool(self.improvement > 1e-9)
 
 
+def contact_area(family, free_depths, *, max_depth=0.05):
+    """Contact area of each shape at the final depth [m^2], shape (B,): the
+    bottom-curve elements whose centres are below the surface.  Geometry
+    only: no force is computed."""
+    body = family.elements_from_depths(free_depths)
+    heights = body.centres[..., 1] - body.lowest_height()[..., None]
+    bottom = np.arange(body.count) < family.n_elements
+    return np.sum(body.areas * ((heights < float(max_depth)) & bottom), axis=1)
+
+
 def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, metric="force"):
     """Objective and contact area for a batch of (continuous) control depths.
 
@@ -229,12 +239,12 @@ def optimize(
     constraints = ()
     if area_budget is not None:
 
-        def contact_area(x):
+        def area_of(x):  # geometry only: no second force evaluation per generation
             population = np.atleast_2d(np.asarray(x).T)
-            _, area = evaluate(family, law, population, **options)
+            area = contact_area(family, population, max_depth=max_depth)
             return area[None, :] if np.ndim(x) > 1 else area[:1]
 
-        constraints = (NonlinearConstraint(contact_area, -np.inf, area_budget),)
+        constraints = (NonlinearConstraint(area_of, -np.inf, area_budget),)
     x0 = None
     if grid_index >= 0:
         # inside the bounds after SciPy's rescaling too (rounding may push an end past 1)
