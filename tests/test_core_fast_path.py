@@ -43,15 +43,22 @@ def test_element_frame_equals_angle_map(two_sided):
     )
 
 
-def test_intrusion_cosines_matches_angles():
+@pytest.mark.parametrize("two_sided", [False, True])
+def test_angles_from_cosines_give_back_the_angle_map(two_sided):
+    # the path for laws that only take angles: element_frame -> angles == intrusion_angles
     normals, velocities = _cases(seed=1)
-    got = conventions.intrusion_cosines(normals, velocities)
-    beta, gamma, sign = conventions.intrusion_angles(normals, velocities)
-    np.testing.assert_allclose(got[0], np.cos(2 * beta), atol=1e-12)
-    np.testing.assert_allclose(got[1], np.sin(2 * beta), atol=1e-12)
-    np.testing.assert_allclose(got[2], np.cos(gamma), atol=1e-12)
-    np.testing.assert_allclose(got[3], np.sin(gamma), atol=1e-12)
-    np.testing.assert_array_equal(got[4], sign)
+    *cosines, sign, _ = conventions.element_frame(normals, velocities, two_sided=two_sided)
+    beta, gamma = conventions.angles_from_cosines(*cosines)
+    flipped = normals
+    if two_sided:
+        flipped = np.where((np.sum(normals * velocities, -1) < 0)[:, None], -normals, normals)
+    beta_ref, gamma_ref, sign_ref = conventions.intrusion_angles(flipped, velocities)
+    # compare as line orientations: beta = +-pi/2 is the same vertical face
+    np.testing.assert_allclose(np.cos(2 * beta), np.cos(2 * beta_ref), atol=1e-12)
+    np.testing.assert_allclose(np.sin(2 * beta), np.sin(2 * beta_ref), atol=1e-12)
+    np.testing.assert_allclose(gamma, gamma_ref, atol=1e-12)
+    np.testing.assert_array_equal(sign, sign_ref)
+    assert np.all((beta > -np.pi / 2) & (beta <= np.pi / 2))
 
 
 @pytest.mark.parametrize("name", ["li2013-generic", "poppy-cp", "demo-powder"])

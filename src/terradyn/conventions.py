@@ -60,11 +60,10 @@ __all__ = [
     "N_PER_CM3",
     "PARALLEL_TOLERANCE",
     "VERTICAL_TOLERANCE",
-    "depth_below",
+    "angles_from_cosines",
     "element_frame",
     "fold_attack_angle",
     "intrusion_angles",
-    "intrusion_cosines",
     "is_leading",
     "stress_direction_2d",
 ]
@@ -102,25 +101,6 @@ def fold_attack_angle(angle):
     """
     angle = np.asarray(angle, dtype=float)
     return np.pi / 2 - np.mod(np.pi / 2 - angle, np.pi)
-
-
-def depth_below(heights, surface_height=0.0):
-    """Depth below the free surface, zero above it.
-
-    Parameters
-    ----------
-    heights : array_like
-        Vertical coordinate ``z`` [m].
-    surface_height : float, optional
-        Height of the free surface [m].
-
-    Returns
-    -------
-    numpy.ndarray
-        ``max(0, surface_height - z)`` [m]; NaN stays NaN.
-    """
-    depth = surface_height - np.asarray(heights, dtype=float)
-    return np.where(depth > 0, depth, np.where(np.isnan(depth), np.nan, 0.0))
 
 
 def _horizontal_sign(normals, velocities):
@@ -174,52 +154,17 @@ def intrusion_angles(normals, velocities):
     return beta, gamma, sign
 
 
-def intrusion_cosines(normals, velocities):
-    """:func:`intrusion_angles` as ``cos 2beta, sin 2beta, cos gamma, sin gamma``.
-
-    The same rules, computed from the vectors with no (inverse) trigonometry:
-    with ``n_e = n_x e`` and ``t = (-n_z, n_e) / |n|`` the tangent,
-    ``cos 2beta = (n_z^2 - n_e^2) / |n|^2`` and ``sin 2beta = -2 n_z n_e / |n|^2``
-    (the sign of ``t`` cancels, which is the pi-periodicity in beta);
-    ``cos gamma = v_e / |v|`` and ``sin gamma = -v_z / |v|``.  The Fourier laws
-    need nothing else, so the core never evaluates an angle.
-
-    Parameters
-    ----------
-    normals : numpy.ndarray, shape (..., 2)
-        Normals (any non-zero length) [-].
-    velocities : numpy.ndarray, shape (..., 2)
-        Velocities [m/s]; zero velocity gives NaN.
-
-    Returns
-    -------
-    cos_2beta, sin_2beta, cos_gamma, sin_gamma, horizontal_sign : numpy.ndarray, shape (...)
-
-    Examples
-    --------
-    >>> [float(v) for v in intrusion_cosines(np.array([0.0, -1.0]), np.array([1.0, -1.0]))]
-    [1.0, 0.0, 0.7071067811865475, 0.7071067811865475, 1.0]
-    """
-    normals = np.asarray(normals, dtype=float)
-    velocities = np.asarray(velocities, dtype=float)
-    sign, vertical, speed = _horizontal_sign(normals, velocities)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inverse_speed = 1.0 / speed
-        cos_gamma = np.where(vertical, 0.0, np.abs(velocities[..., 0])) * inverse_speed
-        sin_gamma = -velocities[..., 1] * inverse_speed
-        nx, nz = normals[..., 0], normals[..., 1]
-        inverse_norm = 1.0 / (nx * nx + nz * nz)
-        cos_2beta = (nz * nz - nx * nx) * inverse_norm
-        sin_2beta = -2.0 * nz * nx * sign * inverse_norm
-    return cos_2beta, sin_2beta, cos_gamma, sin_gamma, sign
-
-
 def element_frame(normals, velocities, *, two_sided=False):
     """Everything the 2D core needs per element, in one pass over the arrays.
 
-    Combines :func:`is_leading` and :func:`intrusion_cosines` (same rules,
-    shared intermediate values); for a two-sided element the normal of the side
-    facing the motion is used, so the order of a profile's points never
+    The rules of :func:`intrusion_angles` and :func:`is_leading`, computed from
+    the vectors with no (inverse) trigonometry: with ``n_e = n_x e`` and the
+    tangent ``t = (-n_z, n_e)``, ``cos 2beta = n_z^2 - n_e^2`` and
+    ``sin 2beta = -2 n_z n_e`` for a unit normal (the sign of ``t`` cancels,
+    which is the pi-periodicity in beta); ``cos gamma = v_e / |v|`` and
+    ``sin gamma = -v_z / |v|``.  The Fourier laws need nothing else, so the
+    core never evaluates an angle.  For a two-sided element the normal of the
+    side facing the motion is used, so the order of a profile's points never
     changes a force.
 
     Parameters
@@ -231,6 +176,12 @@ def element_frame(normals, velocities, *, two_sided=False):
     -------
     cos_2beta, sin_2beta, cos_gamma, sin_gamma, horizontal_sign : numpy.ndarray, shape (...)
     leading : numpy.ndarray of bool, shape (...)
+
+    Examples
+    --------
+    >>> *cosines, sign, lead = element_frame(np.array([0.0, -1.0]), np.array([1.0, -1.0]))
+    >>> [round(float(v), 6) for v in cosines], float(sign), bool(lead)
+    ([1.0, 0.0, 0.707107, 0.707107], 1.0, True)
     """
     nx, nz = normals[..., 0], normals[..., 1]
     vx, vz = velocities[..., 0], velocities[..., 1]
@@ -257,6 +208,13 @@ def element_frame(normals, velocities, *, two_sided=False):
     cos_2beta = (nz * nz - nx * nx) * inverse_norm
     sin_2beta = (-2.0 * inverse_norm) * (nz * nx * sign)
     return cos_2beta, sin_2beta, cos_gamma, sin_gamma, sign, leading
+
+
+def angles_from_cosines(cos_2beta, sin_2beta, cos_gamma, sin_gamma):
+    """``(beta, gamma)`` [rad] from the values of :func:`element_frame`, for laws
+    that only take angles; beta folded into (-pi/2, pi/2] as everywhere."""
+    beta = fold_attack_angle(0.5 * np.arctan2(sin_2beta, cos_2beta))
+    return beta, np.arctan2(sin_gamma, cos_gamma)
 
 
 def is_leading(normals, velocities, *, two_sided=False):

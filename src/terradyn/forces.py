@@ -10,9 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from terradyn.conventions import (
+    angles_from_cosines,
     element_frame,
-    intrusion_angles,
-    is_leading,
     stress_direction_2d,
 )
 
@@ -24,17 +23,11 @@ BLOCK_SIZE = 1 << 14
 
 
 def _stress_per_depth_block(normals, velocities, law, two_sided):
+    *cosines, sign, leading = element_frame(normals, velocities, two_sided=two_sided)
     if hasattr(law, "alpha_from_cosines"):
-        *cosines, sign, leading = element_frame(normals, velocities, two_sided=two_sided)
         alpha_x, alpha_z = law.alpha_from_cosines(*cosines)
     else:
-        if two_sided:
-            # the side facing the motion gives the normal (see element_frame)
-            behind = np.sum(normals * velocities, axis=-1) < 0
-            normals = np.where(behind[..., None], -normals, normals)
-        leading = is_leading(normals, velocities, two_sided=two_sided)
-        beta, gamma, sign = intrusion_angles(normals, velocities)
-        alpha_x, alpha_z = law.alpha(beta, gamma)
+        alpha_x, alpha_z = law.alpha(*angles_from_cosines(*cosines))
     per_depth = stress_direction_2d(alpha_x, alpha_z, sign)
     # multiply by the mask (not np.where) so that NaN inputs stay NaN
     return per_depth * leading[..., None], leading

@@ -107,17 +107,6 @@ class Motion:
         """Number of steps."""
         return len(self.positions)
 
-    @property
-    def is_translation(self):
-        """True when the orientation is fixed and the direction of motion constant."""
-        if np.any(self.angular_velocities != 0) or np.any(self.angles != self.angles[0]):
-            return False
-        speed = np.hypot(*self.velocities.T)
-        if np.any(speed == 0):
-            return False
-        unit = self.velocities / speed[:, None]
-        return bool(np.allclose(unit, unit[0], rtol=0, atol=1e-12))
-
 
 def translation(*, direction, distances, start=(0.0, 0.0), angle=0.0, speed=1.0):
     """A straight-line motion at constant orientation.

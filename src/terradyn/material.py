@@ -9,6 +9,7 @@ from types import MappingProxyType
 import numpy as np
 
 from terradyn.checks import positive
+from terradyn.conventions import angles_from_cosines
 
 __all__ = ["EARTH_GRAVITY", "Material"]
 
@@ -97,8 +98,7 @@ class Material:
         """:meth:`alpha` from the cos and sin of ``2 beta`` and ``gamma`` [N/m^3]."""
         if hasattr(self.law, "alpha_from_cosines"):
             return self.law.alpha_from_cosines(cos_2beta, sin_2beta, cos_gamma, sin_gamma)
-        beta = 0.5 * np.arctan2(sin_2beta, cos_2beta)
-        return self.alpha(beta, np.arctan2(sin_gamma, cos_gamma))
+        return self.alpha(*angles_from_cosines(cos_2beta, sin_2beta, cos_gamma, sin_gamma))
 
     @property
     def vertical_scale(self):

@@ -272,7 +272,7 @@ class FourierLaw:
         """:meth:`alpha` from the cos and sin of ``2 beta`` and ``gamma``.
 
         The core calls this with values computed from normals and velocities
-        without any trigonometry (:func:`terradyn.conventions.intrusion_cosines`);
+        without any trigonometry (:func:`terradyn.conventions.element_frame`);
         the law is then a few multiply-adds per element.
 
         Parameters

@@ -69,14 +69,14 @@ def gamma_list(text):
     return values
 
 
-def positive_cm(name):
+def positive_cm(name, *, unit="cm", quantity="length"):
     def parse(text):
         try:
             value = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number [cm], got {text!r}") from None
+            raise argparse.ArgumentTypeError(f"expected a number [{unit}], got {text!r}") from None
         if not np.isfinite(value) or value <= 0:
-            raise argparse.ArgumentTypeError(f"expected a positive length [cm], got {text}")
+            raise argparse.ArgumentTypeError(f"expected a positive {quantity} [{unit}], got {text}")
         return value
 
     return parse

@@ -34,7 +34,7 @@ def register(subparsers):
     )
     parser.add_argument(
         "--area-budget-cm2",
-        type=positive_cm("--area-budget-cm2"),
+        type=positive_cm("--area-budget-cm2", unit="cm^2", quantity="area"),
         default=None,
         help="largest contact area allowed [cm^2]",
     )
