@@ -63,7 +63,7 @@ KERNEL_SOURCES = (
     "laws/fourier.py",
     "laws/rft3d.py",
     "simulate3d.py",
-    "design/kernel.py",
+    "binning.py",
 )
 
 _PACKAGE = Path(__file__).resolve().parent

@@ -2,9 +2,10 @@
 
 :func:`force_vs_depth` is the fast path for pure translation: the direction of
 motion is the same for every element and step, so the angles, the leading set
-and the screened set are computed once, and each depth costs one matrix
-product.  :func:`simulate` handles any rigid 2D motion (rotation included)
-step by step, vectorised over steps and elements.
+and the screened set are computed once, and one binning pass over the depths
+(:mod:`terradyn.binning`) gives force, moment and area at every depth.
+:func:`simulate` handles any rigid 2D motion (rotation included) step by
+step, vectorised over steps and elements.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from terradyn.binning import binned_sums
 from terradyn.forces import cohesive_depth, element_stresses, resultants, stress_per_depth
 from terradyn.geometry.elements import Elements
 from terradyn.kinematics import (
@@ -117,22 +119,25 @@ def translation_forces(
     )
     weights = per_depth * (body.areas * ~shaded)[..., None]  # (..., n, 2)
     heights = body.centres[..., 1] - body.lowest_height()[..., None]  # (..., n)
-    immersion = depths[..., :, None] - heights[..., None, :]  # (..., k, n)
-    # a cohesive offset acts as extra depth on every submerged element
-    element_depth = np.where(immersion > 0, immersion + cohesive_depth(law), 0.0)
-    force = element_depth @ weights  # (..., k, 2)
     r = body.centres - np.asarray(moment_point, dtype=float)
     lever = r[..., 0] * weights[..., 1] - r[..., 1] * weights[..., 0]  # (..., n)
-    moment = np.einsum("...kn,...n->...k", element_depth, lever)
-    area = (immersion > 0).astype(float) @ body.areas[..., None]
+    # force, moment (linear in depth) and area (a step) by one binning pass: no
+    # (..., k, n) array; a cohesive offset acts as extra depth on every submerged element
+    linear, steps = binned_sums(
+        heights, depths, np.concatenate([weights, lever[..., None]], axis=-1),
+        body.areas[..., None], offset=cohesive_depth(law),
+    )  # fmt: skip
+    force, moment, area = linear[..., :2], linear[..., 2], steps[..., 0]
     stresses = None
-    if return_stresses:
+    if return_stresses:  # k x n by nature: the dense depths only when asked
+        immersion = depths[..., :, None] - heights[..., None, :]  # (..., k, n)
+        element_depth = np.where(immersion > 0, immersion + cohesive_depth(law), 0.0)
         stresses = per_depth[..., None, :, :] * (element_depth * ~shaded[..., None, :])[..., None]
     return ForceHistory(
         np.broadcast_to(depths, force.shape[:-1]),
         force,
         moment,
-        area[..., 0],
+        area,
         leading,
         shaded,
         stresses,

@@ -70,7 +70,8 @@ class ForceHistory3D:
         About the moment point [N m].
     area : numpy.ndarray, shape (k,)
         Submerged area (centroid below the surface) [m^2].
-    leading : numpy.ndarray of bool, shape (k, n)
+    leading : numpy.ndarray of bool, shape (k, n), or (n,) for a translation
+        (:mod:`terradyn.translation3d`: the same at every depth)
     stresses : numpy.ndarray, shape (k, n, 3) or None
         Per-element stresses [Pa], when asked for.
     """

@@ -23,7 +23,8 @@ faster by exact reformulations of the core:
 * **Force at every depth by binning.**  ``F(D) = sum_n w_n max(0, D - h_n)``
   is piecewise linear in the depth ``D``: ``D W(D) - H(D)``, where ``W`` and
   ``H`` are cumulative sums over depth of ``w`` and ``w h`` binned by the
-  depth at which each element submerges (:class:`Submersion`).  That costs
+  depth at which each element submerges (:class:`terradyn.binning.Submersion`,
+  the core's binning, shared with :func:`terradyn.force_vs_depth`).  That costs
   ``O(n + k)`` per body instead of ``O(n k)``, and it is shared by every
   direction of motion.
 * **The law** is the core's :func:`terradyn.forces.stress_per_depth`, which
@@ -41,9 +42,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from terradyn.binning import Submersion
 from terradyn.forces import cohesive_depth, stress_per_depth
 from terradyn.geometry.elements import tangents_of
-from terradyn.jit import compiled
 
 __all__ = [
     "Submersion",
@@ -200,80 +201,6 @@ def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
     normals = np.asarray(normals, dtype=float)
     velocities = np.broadcast_to(np.asarray(direction, dtype=float), normals.shape)
     return stress_per_depth(normals, velocities, law, two_sided=two_sided)
-
-
-@compiled
-def _binned_forces(first, heights, weights, depths, offset, out):
-    """:meth:`Submersion.force` per body: bin ``w`` and ``w h`` by the depth
-    index at which each element goes under, then one running sum over the
-    sorted depths (compiled; the bins of one body stay in cache)."""
-    bins = np.zeros((depths.shape[0] + 1, 4))
-    for b in range(first.shape[0]):
-        bins[:] = 0.0
-        for i in range(first.shape[1]):
-            j = first[b, i]
-            wx, wz, h = weights[b, i, 0], weights[b, i, 1], heights[b, i]
-            bins[j, 0] += wx
-            bins[j, 1] += wz
-            bins[j, 2] += wx * h
-            bins[j, 3] += wz * h
-        sum_x = sum_z = moment_x = moment_z = 0.0
-        for j in range(depths.shape[0]):
-            sum_x += bins[j, 0]
-            sum_z += bins[j, 1]
-            moment_x += bins[j, 2]
-            moment_z += bins[j, 3]
-            depth = depths[j] + offset
-            out[b, j, 0] = depth * sum_x - moment_x
-            out[b, j, 1] = depth * sum_z - moment_z
-
-
-class Submersion:
-    """When each element of a batch goes under, for a set of depths.
-
-    ``F_k = sum_n w_n max(0, depths[k] - h_n)`` is piecewise linear in the
-    depth: element ``n`` is submerged from the first depth index ``j_n`` with
-    ``depths[j] > h_n`` on (one ``searchsorted`` on the sorted depths).  The
-    sums of ``w`` and ``w h`` over the submerged elements are then running
-    sums over depth of per-depth bins (a compiled loop, :func:`_binned_forces`), and
-    ``F_k = depths[k] W_k - H_k``: exact in its decisions, ``O(B (n + k))``,
-    each row independent of the others.  The heights depend only on the body,
-    so one :class:`Submersion` serves every direction of motion.
-
-    Parameters
-    ----------
-    heights : numpy.ndarray, shape (B, n)
-        Element heights above each body's lowest point [m].
-    depths : numpy.ndarray, shape (k,)
-        Depths of the lowest point [m].
-    """
-
-    def __init__(self, heights, depths):
-        self.heights = np.asarray(heights, dtype=float)
-        depths = np.asarray(depths, dtype=float)
-        batch = self.heights.shape[0]
-        self._order = np.argsort(depths, kind="stable")
-        self._sorted = depths[self._order]
-        self._is_sorted = bool(np.all(self._order == np.arange(len(depths))))
-        # (B, n) in 0..k: the first sorted depth at which each element is under
-        first = np.searchsorted(self._sorted, self.heights, side="right")
-        self._first = np.ascontiguousarray(first, dtype=np.int64)
-        self._shape = (batch, len(depths))
-
-    def force(self, weights, *, offset=0.0):
-        """``sum_n weights[b, n] * (depths[k] - heights[b, n] + offset)`` over the
-        elements submerged at ``depths[k]`` -> (B, k, 2); ``offset`` [m] is a
-        cohesive depth (see :func:`terradyn.forces.cohesive_depth`)."""
-        force = np.empty((*self._shape, 2))
-        _binned_forces(
-            self._first, np.ascontiguousarray(self.heights),
-            np.ascontiguousarray(weights, dtype=float), self._sorted, float(offset), force,
-        )  # fmt: skip
-        if self._is_sorted:
-            return force
-        result = np.empty_like(force)
-        result[:, self._order] = force
-        return result
 
 
 def submersion_of(body, depths):
