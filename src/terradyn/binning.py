@@ -125,9 +125,13 @@ class Submersion:
         self.batch_shape = self.heights.shape[:-1]
         self.count = self.heights.shape[-1]
         self._heights = np.ascontiguousarray(self.heights.reshape(-1, self.count))
-        self._order = np.argsort(depths, kind="stable")
-        self._sorted = np.ascontiguousarray(depths[self._order])
-        self._is_sorted = bool(np.all(self._order == np.arange(depths.size)))
+        # sorted depths (the usual case) need no sort and no reordering of the result
+        if depths.size < 2 or bool((depths[1:] >= depths[:-1]).all()):
+            self._order = None
+            self._sorted = np.ascontiguousarray(depths)
+        else:
+            self._order = np.argsort(depths, kind="stable")
+            self._sorted = np.ascontiguousarray(depths[self._order])
         # (B, n) in 0..k: the first sorted depth at which each element is under
         first = np.searchsorted(self._sorted, self._heights, side="right")
         self._first = np.ascontiguousarray(first, dtype=np.int64)
@@ -138,16 +142,17 @@ class Submersion:
         return self._sorted.size
 
     def _columns(self, values, name):
+        batch, n = self._heights.shape
         if values is None:
-            return np.empty((self._heights.shape[0], self.count, 0))
+            return np.empty((batch, n, 0))
         values = np.asarray(values, dtype=float)
-        tail = values.shape[len(self.batch_shape) + 1 :]
-        if values.shape[: len(self.batch_shape) + 1] != self.heights.shape or len(tail) > 1:
+        size = len(self.batch_shape) + 1
+        if values.shape[:size] != self.heights.shape or values.ndim > size + 1:
             raise ValueError(
                 f"{name}: expected shape {(*self.heights.shape, 'c')}, got {values.shape}"
             )
-        columns = tail[0] if tail else 1
-        return np.ascontiguousarray(values.reshape(self._heights.shape[0], self.count, columns))
+        columns = values.shape[size] if values.ndim > size else 1
+        return np.ascontiguousarray(values.reshape(batch, n, columns))
 
     def sums(self, linear=None, steps=None, *, offset=0.0):
         """Linear and step sums over the submerged elements at every depth.
@@ -182,7 +187,7 @@ class Submersion:
         )  # fmt: skip
         results = []
         for out in (out_linear, out_steps):
-            if not self._is_sorted:
+            if self._order is not None:
                 ordered = np.empty_like(out)
                 ordered[:, self._order] = out
                 out = ordered
