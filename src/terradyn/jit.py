@@ -64,6 +64,7 @@ KERNEL_SOURCES = (
     "laws/rft3d.py",
     "simulate3d.py",
     "design/kernel.py",
+    "shadowing3d.py",
 )
 
 _PACKAGE = Path(__file__).resolve().parent
