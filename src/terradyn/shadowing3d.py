@@ -108,6 +108,43 @@ def _as_inputs(centres, triangles, owner, leading):
     return centres, triangles, owner, np.ascontiguousarray(leading_in)
 
 
+@compiled
+def _frames_loop(triangles, first, edge1, edge2, normal, double_area):
+    """Fill the per-triangle data of :func:`triangle_frames`; return the body
+    size of :func:`body_size` (compiled: one pass)."""
+    low = np.full(3, np.inf)
+    high = np.full(3, -np.inf)
+    for k in range(triangles.shape[0]):
+        for axis in range(3):
+            first[k, axis] = triangles[k, 0, axis]
+            edge1[k, axis] = triangles[k, 1, axis] - triangles[k, 0, axis]
+            edge2[k, axis] = triangles[k, 2, axis] - triangles[k, 0, axis]
+        ax, ay, az = edge1[k, 0], edge1[k, 1], edge1[k, 2]
+        bx, by, bz = edge2[k, 0], edge2[k, 1], edge2[k, 2]
+        nx, ny, nz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        normal[k, 0], normal[k, 1], normal[k, 2] = nx, ny, nz
+        double_area[k] = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if double_area[k] > 0.0:
+            for corner in range(3):
+                for axis in range(3):
+                    value = triangles[k, corner, axis]
+                    low[axis] = min(low[axis], value)
+                    high[axis] = max(high[axis], value)
+    size = 0.0
+    for axis in range(3):
+        size = max(size, high[axis] - low[axis])
+    return size
+
+
+def _frames_and_size(triangles):
+    triangles = np.ascontiguousarray(triangles, dtype=float)
+    m = triangles.shape[0]
+    first, edge1, edge2, normal = (np.empty((m, 3)) for _ in range(4))
+    double_area = np.empty(m)
+    size = _frames_loop(triangles, first, edge1, edge2, normal, double_area)
+    return (first, edge1, edge2, normal, double_area), float(size)
+
+
 def triangle_frames(triangles):
     """Per-triangle data of the ray test.
 
@@ -128,13 +165,7 @@ def triangle_frames(triangles):
     double_area : numpy.ndarray, shape (m,)
         ``|normal|`` [m^2]; 0 marks padding.
     """
-    triangles = np.asarray(triangles, dtype=float)
-    first = np.ascontiguousarray(triangles[:, 0])
-    edge1 = np.ascontiguousarray(triangles[:, 1] - triangles[:, 0])
-    edge2 = np.ascontiguousarray(triangles[:, 2] - triangles[:, 0])
-    normal = np.ascontiguousarray(np.cross(edge1, edge2))
-    double_area = np.sqrt(np.einsum("ij,ij->i", normal, normal))
-    return first, edge1, edge2, normal, double_area
+    return _frames_and_size(triangles)[0]
 
 
 def body_size(triangles):
@@ -150,12 +181,7 @@ def body_size(triangles):
     -------
     float
     """
-    triangles = np.asarray(triangles, dtype=float)
-    *_, double_area = triangle_frames(triangles)
-    corners = triangles[double_area > 0].reshape(-1, 3)
-    if corners.size == 0:
-        return 0.0
-    return float((corners.max(axis=0) - corners.min(axis=0)).max())
+    return _frames_and_size(triangles)[1]
 
 
 def _unit(vectors):
@@ -309,11 +335,47 @@ def screened_3d(centres, triangles, owner, directions, leading):
     out = np.zeros(n, dtype=bool)
     if n == 0 or triangles.shape[0] == 0:
         return out
-    frames = triangle_frames(triangles)
-    eps_t = START_TOLERANCE * body_size(triangles)
+    frames, size = _frames_and_size(triangles)
+    eps_t = START_TOLERANCE * size
     rays = np.flatnonzero(leading).astype(np.int64)
     _brute_force(centres, directions, rays, owner, *frames, eps_t, out)
     return out
+
+
+@compiled
+def _obstacle_boxes(triangles, obstacles, denom, p, q, reach, low, high, extent):
+    """Projected bounding box of each obstacle, widened (compiled).
+
+    A hit point is an affine combination of the corners with weights
+    ``>= -1e-9``, so it lies within ``3e-9`` of the box's extent of it; the
+    rounding of the 3D test is bounded by ``1e-13 reach h^2 / |d . N|`` (``h``
+    the longest edge, ``N`` the unscaled normal: the barycentric coordinates
+    are ratios with ``d . N`` below), and the projections' own rounding by
+    ``1e-13 reach``.
+    """
+    for c in range(obstacles.shape[0]):
+        k = obstacles[c]
+        lu = lv = np.inf
+        hu = hv = -np.inf
+        for corner in range(3):
+            x, y, z = triangles[k, corner, 0], triangles[k, corner, 1], triangles[k, corner, 2]
+            u = x * p[0] + y * p[1] + z * p[2]
+            v = x * q[0] + y * q[1] + z * q[2]
+            lu, hu, lv, hv = min(lu, u), max(hu, u), min(lv, v), max(hv, v)
+        longest = 0.0
+        for one, two in ((0, 1), (1, 2), (2, 0)):
+            ex = triangles[k, two, 0] - triangles[k, one, 0]
+            ey = triangles[k, two, 1] - triangles[k, one, 1]
+            ez = triangles[k, two, 2] - triangles[k, one, 2]
+            longest = max(longest, ex * ex + ey * ey + ez * ez)
+        size = max(hu - lu, hv - lv)
+        pad = (
+            (4.0 * BARYCENTRIC_TOLERANCE) * size
+            + 1e-13 * reach * longest / abs(denom[k])
+            + 1e-13 * reach
+        )
+        low[c, 0], low[c, 1], high[c, 0], high[c, 1] = lu - pad, lv - pad, hu + pad, hv + pad
+        extent[c] = size
 
 
 def _plane_basis(d):
@@ -371,40 +433,24 @@ def screened_translation_3d(centres, triangles, owner, direction, leading, *, cl
     rays = np.flatnonzero(leading).astype(np.int64)
     if rays.size == 0 or triangles.shape[0] == 0 or not np.any(d != 0):
         return out
-    frames = triangle_frames(triangles)
-    _, edge1, edge2, normal, double_area = frames
-    size = body_size(triangles)
+    frames, size = _frames_and_size(triangles)
+    normal, double_area = frames[3], frames[4]
     eps_t = START_TOLERANCE * size
-    # the test's denominator, as _meets computes it (the same bits)
     denom = normal[:, 0] * d[0] + normal[:, 1] * d[1] + normal[:, 2] * d[2]
-    crossable = np.abs(denom) > PARALLEL_TOLERANCE * double_area
+    # a pruning only (_meets decides): drop the faces parallel to the rays, with margin
+    # for rounding, and on closed bodies the exiting faces (module notes)
+    crossable = np.abs(denom) > (0.5 * PARALLEL_TOLERANCE) * double_area
     if closed:
-        crossable &= denom <= 0.0  # entering faces only (n . d < -tol with the test above)
+        crossable &= denom < 0.0
     obstacles = np.flatnonzero(crossable).astype(np.int64)
     if obstacles.size == 0:
         return out
     p, q = _plane_basis(d)
     points = np.ascontiguousarray(_project(centres[rays], p, q))
-    corners = _project(triangles[obstacles], p, q)  # (k, 3, 2)
-    low, high = corners.min(axis=1), corners.max(axis=1)
-    # widen each box by the barycentric tolerance (a hit point is an affine
-    # combination with weights >= -1e-9 of the corners) and by a bound of the
-    # rounding of the 3D test, which grows as 1 / |d . n| (module notes)
-    extent = (high - low).max(axis=1)
-    longest = np.sqrt(
-        np.max(
-            [
-                np.einsum("ij,ij->i", e, e)
-                for e in (edge1[obstacles], edge2[obstacles], edge2[obstacles] - edge1[obstacles])
-            ],
-            axis=0,
-        )
-    )
-    reach = size + float(np.abs(centres[rays]).max()) + float(np.abs(triangles).max())
-    rounding = 1e-13 * reach * longest**2 / np.abs(denom[obstacles])
-    pad = (4 * BARYCENTRIC_TOLERANCE) * extent + rounding + 1e-13 * reach
-    low = np.ascontiguousarray(low - pad[:, None])
-    high = np.ascontiguousarray(high + pad[:, None])
+    reach = size + float(np.abs(points).max()) + float(np.abs(triangles).max())
+    low, high = np.empty((obstacles.size, 2)), np.empty((obstacles.size, 2))
+    extent = np.empty(obstacles.size)
+    _obstacle_boxes(triangles, obstacles, denom, p, q, reach, low, high, extent)
     grid, order, cell_start = _ray_grid(points, np.median(extent))
     _grid_pass(
         centres,
