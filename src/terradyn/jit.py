@@ -64,6 +64,7 @@ KERNEL_SOURCES = (
     "laws/rft3d.py",
     "simulate3d.py",
     "binning.py",
+    "shadowing3d.py",
 )
 
 _PACKAGE = Path(__file__).resolve().parent
