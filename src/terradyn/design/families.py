@@ -37,13 +37,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from terradyn.checks import positive
 from terradyn.conventions import CM
 from terradyn.geometry.elements import Elements
 
-__all__ = ["FootpadFamily", "default_family", "enclosed_area"]
+__all__ = [
+    "FootpadFamily",
+    "default_family",
+    "enclosed_area",
+    "pchip_coefficients",
+    "pchip_slopes",
+]
 
 _DENSE_PER_ELEMENT = 4  # dense samples per bottom element for the arc-length resampling
 
@@ -317,33 +322,39 @@ class FootpadFamily:
     def bottom_vertices(self, free_depths):
         """Vertices of the bottom curve, ``(B, n_elements + 1, 2)`` [m].
 
-        Nearly equal arc length along the PCHIP curve ``z(x)`` (all shapes at
-        once): the curve is sampled densely (4 samples per element, uniform in
-        x), the arc length of that polyline accumulated, and the
-        x of each equal-arc target interpolated; z is then the exact spline
-        value at that x.
+        Nearly equal arc length along the PCHIP curve ``z(x)``, all shapes at
+        once: the curve is sampled densely (4 samples per element, uniform in
+        x), the arc length of that polyline accumulated, and the x of each
+        equal-arc target interpolated linearly on it; z is then the exact
+        spline value at that x.  The spline's slopes, coefficients and values
+        are array expressions over the whole batch (:func:`pchip_slopes`,
+        :func:`pchip_coefficients`), with no loop over shapes.
         """
         free = np.atleast_2d(np.asarray(free_depths, dtype=float))
         knots = self.knots
         heights = -self.full_control_depths(free)  # (B, m)
-        spline = PchipInterpolator(knots, heights.T, axis=0)
+        coefficients = pchip_coefficients(knots, heights)  # (4, B, m - 1)
         count = self.n_elements
-        dense_x = np.linspace(0.0, self.length, _DENSE_PER_ELEMENT * count + 1)
-        dense_z = spline(dense_x).T  # (B, d)
-        steps = np.hypot(np.diff(dense_x)[None, :], np.diff(dense_z, axis=1))
-        arc = np.concatenate([np.zeros((len(free), 1)), np.cumsum(steps, axis=1)], axis=1)
-        targets = arc[:, -1:] * np.linspace(0.0, 1.0, count + 1)[None, :]  # (B, n+1)
-        # one searchsorted over all rows: offset each row by more than any arc length
-        offset = (np.arange(len(free)) * (arc[:, -1].max() * 2 + 1.0))[:, None]
-        flat = np.searchsorted((arc + offset).ravel(), (targets + offset).ravel(), side="right")
-        position = flat.reshape(targets.shape) - np.arange(len(free))[:, None] * arc.shape[1] - 1
-        position = np.clip(position, 0, arc.shape[1] - 2)
-        rows = np.arange(len(free))[:, None]
-        low, high = arc[rows, position], arc[rows, position + 1]
+        dense_x = np.linspace(0.0, self.length, _DENSE_PER_ELEMENT * count + 1)  # (d,)
+        dense_interval = _interval_of(knots, dense_x)  # the same for every shape
+        dense_z = _horner(
+            coefficients[:, :, dense_interval], (dense_x - knots[dense_interval])[None, :]
+        )  # (B, d)
+        step_x = np.diff(dense_x)[None, :]
+        step_z = np.diff(dense_z, axis=1)
+        steps = np.sqrt(step_x * step_x + step_z * step_z)
+        arc = np.zeros(dense_z.shape)
+        np.cumsum(steps, axis=1, out=arc[:, 1:])
+        targets = arc[:, -1:] * np.linspace(0.0, 1.0, count + 1)[None, :]  # (B, n + 1)
+        position = np.clip(_last_at_most(arc, targets), 0, arc.shape[1] - 2)
+        low = np.take_along_axis(arc, position, axis=1)
+        high = np.take_along_axis(arc, position + 1, axis=1)
         fraction = (targets - low) / (high - low)
         x = dense_x[position] + fraction * (dense_x[position + 1] - dense_x[position])
         x[:, 0], x[:, -1] = 0.0, self.length
-        z = _evaluate_rows(spline, x)
+        interval = _interval_of(knots, x)  # (B, n + 1)
+        local = x - knots[interval]
+        z = _horner(np.take_along_axis(coefficients, interval[None], axis=2), local)
         z[:, 0], z[:, -1] = 0.0, 0.0
         return np.stack([x, z], axis=-1)
 
@@ -417,18 +428,129 @@ def enclosed_area(body):
     return np.sum(body.centres[..., 0] * body.normals[..., 0] * body.lengths, axis=-1)
 
 
-def _evaluate_rows(spline, x):
-    """Evaluate a PPoly with vector values (axis 0 = x, axis 1 = shape) at a
-    different x for each shape: ``x`` (B, k) -> (B, k)."""
-    breaks = spline.x
-    interval = np.clip(np.searchsorted(breaks, x, side="right") - 1, 0, len(breaks) - 2)
-    local = x - breaks[interval]
-    rows = np.arange(x.shape[0])[:, None]
-    c = spline.c  # (4, intervals, B)
-    value = np.zeros_like(x)
-    for power in range(c.shape[0]):  # Horner over the 4 cubic coefficients
-        value = value * local + c[power][interval, rows]
-    return value
+def pchip_slopes(knots, values):
+    """Slopes at the knots of the PCHIP interpolant of each row of ``values``.
+
+    The shape-preserving rule of Fritsch and Butland (1984), as in
+    :class:`scipy.interpolate.PchipInterpolator`, evaluated on whole arrays:
+    at an interior knot the slope is 0 where the neighbouring secants
+    ``m_{k-1}``, ``m_k`` differ in sign or either is 0, and otherwise their
+    weighted harmonic mean ``(w1 + w2) / (w1 / m_{k-1} + w2 / m_k)`` with
+    ``w1 = 2 h_k + h_{k-1}``, ``w2 = h_k + 2 h_{k-1}``; at an end knot it is
+    the one-sided three-point estimate ``((2 h0 + h1) m0 - h0 m1) / (h0 + h1)``,
+    set to 0 where its sign differs from ``m0``'s and to ``3 m0`` where
+    ``m0`` and ``m1`` differ in sign and it exceeds ``3 |m0|`` (Moler 2004).
+    With two knots the curve is the straight line.
+
+    Parameters
+    ----------
+    knots : numpy.ndarray, shape (m,)
+        Increasing x of the knots [m], ``m >= 2``, shared by every row.
+    values : numpy.ndarray, shape (B, m)
+        Curve values at the knots [m].
+
+    Returns
+    -------
+    numpy.ndarray, shape (B, m)
+        dz/dx at the knots [-].
+    """
+    knots = np.asarray(knots, dtype=float)
+    values = np.asarray(values, dtype=float)
+    h = np.diff(knots)  # (m - 1,)
+    secant = np.diff(values, axis=-1) / h  # (B, m - 1)
+    slopes = np.zeros(values.shape)
+    if knots.size == 2:
+        slopes[:, 0] = slopes[:, 1] = secant[:, 0]
+        return slopes
+    left, right = secant[:, :-1], secant[:, 1:]
+    w1 = 2 * h[1:] + h[:-1]
+    w2 = h[1:] + 2 * h[:-1]
+    monotone = (np.sign(left) == np.sign(right)) & (left != 0) & (right != 0)
+    safe_left = np.where(monotone, left, 1.0)
+    safe_right = np.where(monotone, right, 1.0)
+    mean = (w1 / safe_left + w2 / safe_right) / (w1 + w2)
+    slopes[:, 1:-1] = np.where(monotone, 1.0 / mean, 0.0)
+    slopes[:, 0] = _end_slope(h[0], h[1], secant[:, 0], secant[:, 1])
+    slopes[:, -1] = _end_slope(h[-1], h[-2], secant[:, -1], secant[:, -2])
+    return slopes
+
+
+def _end_slope(h0, h1, m0, m1):
+    """One-sided three-point end slope of PCHIP, kept shape-preserving."""
+    slope = ((2 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+    wrong_sign = np.sign(slope) != np.sign(m0)
+    overshoot = (np.sign(m0) != np.sign(m1)) & (np.abs(slope) > 3.0 * np.abs(m0))
+    slope = np.where(overshoot, 3.0 * m0, slope)
+    return np.where(wrong_sign, 0.0, slope)
+
+
+def pchip_coefficients(knots, values):
+    """Cubic coefficients of the PCHIP interpolant of each row of ``values``.
+
+    On interval ``i`` (``knots[i] <= x <= knots[i + 1]``, ``s = x - knots[i]``)
+    the curve is ``((c[0] s + c[1]) s + c[2]) s + c[3]``: the cubic Hermite
+    form with the slopes of :func:`pchip_slopes` (the coefficients
+    :class:`scipy.interpolate.CubicHermiteSpline` builds).
+
+    Parameters
+    ----------
+    knots : numpy.ndarray, shape (m,)
+        Increasing x of the knots [m].
+    values : numpy.ndarray, shape (B, m)
+        Curve values at the knots [m].
+
+    Returns
+    -------
+    numpy.ndarray, shape (4, B, m - 1)
+        ``c[0]`` [1/m^2], ``c[1]`` [1/m], ``c[2]`` [-], ``c[3]`` [m].
+    """
+    knots = np.asarray(knots, dtype=float)
+    values = np.asarray(values, dtype=float)
+    slopes = pchip_slopes(knots, values)
+    h = np.diff(knots)
+    secant = np.diff(values, axis=-1) / h
+    curvature = (slopes[:, :-1] + slopes[:, 1:] - 2 * secant) / h
+    return np.stack(
+        [curvature / h, (secant - slopes[:, :-1]) / h - curvature, slopes[:, :-1], values[:, :-1]]
+    )
+
+
+def _interval_of(knots, x):
+    """Index ``i`` of the knot interval holding each ``x`` (the last interval
+    holds the last knot), in ``0 .. m - 2``."""
+    return np.clip(np.searchsorted(knots, x, side="right") - 1, 0, len(knots) - 2)
+
+
+def _horner(coefficients, local):
+    """``((c0 s + c1) s + c2) s + c3`` elementwise; ``coefficients`` (4, ...)."""
+    value = coefficients[0] * local + coefficients[1]
+    value = value * local + coefficients[2]
+    return value * local + coefficients[3]
+
+
+def _last_at_most(rows, values):
+    """Per row ``b``: the last index ``k`` with ``rows[b, k] <= values[b, j]``
+    (``numpy.searchsorted(rows[b], values[b], side="right") - 1``), for rows
+    sorted increasing; -1 where no entry is small enough.
+
+    One :func:`numpy.searchsorted` over all rows, kept apart by an offset per
+    row; the offset's rounding is monotone, so it can only merge a value with
+    an entry next to it, and a correction pass makes the answer exact.
+    """
+    batch, size = rows.shape
+    span = float(max(np.max(np.abs(rows)), np.max(np.abs(values)))) if rows.size else 0.0
+    offset = np.arange(batch)[:, None] * (4.0 * span + 1.0)
+    flat = np.searchsorted((rows + offset).ravel(), (values + offset).ravel(), side="right")
+    position = flat.reshape(values.shape) - (np.arange(batch) * size)[:, None] - 1
+    line = np.arange(batch)[:, None]
+    while True:  # at most a step or two: entries within the offset's rounding of a value
+        here = np.clip(position, 0, size - 1)
+        back = (position >= 0) & (rows[line, here] > values)
+        ahead_index = np.clip(position + 1, 0, size - 1)
+        ahead = (position + 1 < size) & (rows[line, ahead_index] <= values)
+        if not (back.any() or ahead.any()):
+            return position
+        position = position - back + ahead
 
 
 def default_family(**changes):
