@@ -111,16 +111,18 @@ def test_slopes_and_coefficients_equal_scipys_pchip():
 
 def test_row_search_equals_searchsorted_per_row():
     rng = np.random.default_rng(2)
-    rows = np.cumsum(rng.uniform(0, 1e-3, size=(500, 40)), axis=1)
-    values = np.concatenate(
-        [rng.uniform(-1e-3, 0.05, size=(500, 30)), rows[:, ::4], np.nextafter(rows[:, 1::4], 0)],
+    arcs = np.cumsum(rng.uniform(0, 1e-3, size=(500, 40)), axis=1)
+    queries = np.concatenate(
+        [rng.uniform(-1e-3, 0.05, size=(500, 30)), arcs[:, ::4], np.nextafter(arcs[:, 1::4], 0)],
         axis=1,
     )
-    found = _last_at_most(rows, values)
-    for b in range(len(rows)):
-        np.testing.assert_array_equal(
-            found[b], np.searchsorted(rows[b], values[b], side="right") - 1
-        )
+    ties = np.repeat(np.round(rng.uniform(0, 1, size=(50, 10)).cumsum(axis=1), 1), 3, axis=1)
+    for rows, values in ((arcs, queries), (ties, np.round(rng.uniform(-1, 6, (50, 40)), 1))):
+        found = _last_at_most(rows, values)
+        for b in range(len(rows)):
+            np.testing.assert_array_equal(
+                found[b], np.searchsorted(rows[b], values[b], side="right") - 1
+            )
 
 
 def test_geometry_is_the_same_whatever_the_batch():

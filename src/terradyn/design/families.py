@@ -337,24 +337,31 @@ class FootpadFamily:
         count = self.n_elements
         dense_x = np.linspace(0.0, self.length, _DENSE_PER_ELEMENT * count + 1)  # (d,)
         dense_interval = _interval_of(knots, dense_x)  # the same for every shape
-        dense_z = _horner(
-            coefficients[:, :, dense_interval], (dense_x - knots[dense_interval])[None, :]
-        )  # (B, d)
-        step_x = np.diff(dense_x)[None, :]
-        step_z = np.diff(dense_z, axis=1)
-        steps = np.sqrt(step_x * step_x + step_z * step_z)
-        arc = np.zeros(dense_z.shape)
+        local = dense_x - knots[dense_interval]
+        dense_z = np.empty((len(free), len(dense_x)))
+        bounds = np.searchsorted(dense_interval, np.arange(len(knots)))
+        for i in range(len(knots) - 1):  # over the knot intervals, each a run of samples
+            run = slice(bounds[i], bounds[i + 1])
+            dense_z[:, run] = _horner(coefficients[:, :, i, None], local[run])
+        steps = dense_z[:, 1:] - dense_z[:, :-1]
+        steps *= steps
+        steps += np.diff(dense_x) ** 2
+        np.sqrt(steps, out=steps)
+        arc = np.empty(dense_z.shape)
+        arc[:, 0] = 0.0
         np.cumsum(steps, axis=1, out=arc[:, 1:])
         targets = arc[:, -1:] * np.linspace(0.0, 1.0, count + 1)[None, :]  # (B, n + 1)
         position = np.clip(_last_at_most(arc, targets), 0, arc.shape[1] - 2)
-        low = np.take_along_axis(arc, position, axis=1)
-        high = np.take_along_axis(arc, position + 1, axis=1)
+        rows = (np.arange(len(free)) * arc.shape[1])[:, None]
+        low = np.take(arc, rows + position)
+        high = np.take(arc, rows + position + 1)
         fraction = (targets - low) / (high - low)
         x = dense_x[position] + fraction * (dense_x[position + 1] - dense_x[position])
         x[:, 0], x[:, -1] = 0.0, self.length
         interval = _interval_of(knots, x)  # (B, n + 1)
-        local = x - knots[interval]
-        z = _horner(np.take_along_axis(coefficients, interval[None], axis=2), local)
+        local = x - knots[interval]  # (B, n + 1)
+        flat = interval + (np.arange(len(free)) * (len(knots) - 1))[:, None]
+        z = _horner(coefficients.reshape(4, -1)[:, flat], local)
         z[:, 0], z[:, -1] = 0.0, 0.0
         return np.stack([x, z], axis=-1)
 
@@ -533,21 +540,28 @@ def _last_at_most(rows, values):
     (``numpy.searchsorted(rows[b], values[b], side="right") - 1``), for rows
     sorted increasing; -1 where no entry is small enough.
 
-    One :func:`numpy.searchsorted` over all rows, kept apart by an offset per
-    row; the offset's rounding is monotone, so it can only merge a value with
-    an entry next to it, and a correction pass makes the answer exact.
+    One search over all rows, kept apart by an offset per row (a linear
+    interpolation of the entry index, whose search starts from the previous
+    answer: the values are sorted too); the offset's rounding is monotone, so
+    it can only confuse a value with an entry next to it, and correction
+    passes make the answer exact.
     """
     batch, size = rows.shape
-    span = float(max(np.max(np.abs(rows)), np.max(np.abs(values)))) if rows.size else 0.0
+    if rows.size == 0 or values.size == 0:
+        return np.full(values.shape, -1, dtype=np.int64)
+    span = float(max(np.max(np.abs(rows)), np.max(np.abs(values))))
     offset = np.arange(batch)[:, None] * (4.0 * span + 1.0)
-    flat = np.searchsorted((rows + offset).ravel(), (values + offset).ravel(), side="right")
-    position = flat.reshape(values.shape) - (np.arange(batch) * size)[:, None] - 1
-    line = np.arange(batch)[:, None]
-    while True:  # at most a step or two: entries within the offset's rounding of a value
-        here = np.clip(position, 0, size - 1)
-        back = (position >= 0) & (rows[line, here] > values)
-        ahead_index = np.clip(position + 1, 0, size - 1)
-        ahead = (position + 1 < size) & (rows[line, ahead_index] <= values)
+    keys = (rows + offset).ravel()
+    index = np.interp((values + offset).ravel(), keys, np.arange(keys.size, dtype=float))
+    start = (np.arange(batch) * size)[:, None]
+    index = np.where(np.isfinite(index), index, 0.0)  # tied entries; the passes walk on
+    position = np.floor(index).astype(np.int64).reshape(values.shape) - start
+    flat_rows = rows.ravel()
+    while True:  # a step or two: entries within the offset's rounding of a value
+        here = np.take(flat_rows, start + np.clip(position, 0, size - 1))
+        back = (position >= 0) & (here > values)
+        ahead = np.take(flat_rows, start + np.clip(position + 1, 0, size - 1))
+        ahead = (position + 1 < size) & (ahead <= values)
         if not (back.any() or ahead.any()):
             return position
         position = position - back + ahead
