@@ -63,6 +63,7 @@ KERNEL_SOURCES = (
     "laws/fourier.py",
     "laws/rft3d.py",
     "simulate3d.py",
+    "evaluator.py",
     "design/kernel.py",
 )
 

@@ -1,0 +1,852 @@
+"""A pre-built force evaluator for everything that steps (time integrators,
+controllers, many parallel environments).
+
+:class:`Evaluator` is built once from a body and a material: the body arrays
+are packed into one contiguous table and the law's coefficients, the
+cohesive depth and the inertial coefficient are resolved at construction.
+Each call then evaluates force and moment for one pose and velocity
+(:meth:`Evaluator.evaluate`) or for a batch of poses
+(:meth:`Evaluator.evaluate_batch`) with one call into a compiled kernel
+(:mod:`terradyn.jit`) and no per-call allocation of body arrays and no scipy
+object on the path.
+
+Physics: the rules of the core, to rounding.
+
+* 3D, the 3D-RFT law (:class:`~terradyn.laws.RFT3DLaw`): the rules of the
+  compiled kernel of :func:`terradyn.simulate3d.simulate_3d`: a face of a
+  closed body leads when ``n . v > PARALLEL_TOLERANCE |v|``, an open shell
+  meets the medium with the side facing its motion, depth is ``surface_height
+  - z`` of the centroid and only submerged faces carry stress, a cohesive
+  offset acts as the extra depth ``cohesion / vertical_scale``, and with
+  ``inertia=True`` the dynamic-RFT term ``-lambda rho (n . v)^2 n`` is added
+  (parameters from :func:`terradyn.simulate3d.medium_parameters`).  The law
+  itself is :func:`terradyn.laws.rft3d.rft3d_stress`, called per element.
+* 3D, any other law (a 2D law through the Treers projection,
+  :class:`~terradyn.laws.ProjectedLaw`, ...): the same element rules, compiled,
+  then the law's NumPy ``stress_per_depth`` on the leading submerged subset.
+* 2D: :func:`terradyn.forces.element_stresses` and
+  :func:`terradyn.forces.resultants`: a first-order Fourier law is evaluated
+  in one compiled loop (:func:`terradyn.conventions.frame_2d`,
+  :func:`terradyn.laws.fourier.first_order_alpha`), any other law through
+  :func:`~terradyn.forces.element_stresses` itself.
+* No shadowing: the quasi-static leading set is used (as
+  ``simulate(..., shadowing=False)``).  No Froude-number warning either: the
+  hot path issues none.
+* NaN in, NaN out: a pose with a non-finite entry gives NaN force and moment.
+
+Rest rule
+---------
+Quasi-static RFT gives a stress that depends on the *direction* of motion
+only, not on the speed; an element with ``|v| = 0`` exactly has no direction
+and carries exactly 0 (as the core does).  The force therefore jumps from 0
+to its full value as soon as the body moves at all, and a simulator loop near
+rest chatters between the two.  The optional regularisation ``rest_speed``
+[m/s] (default 0: off) scales the quasi-static stress of an element whose
+speed is below it by ``|v| / rest_speed``, a linear ramp from 0 at rest to
+the full stress at ``rest_speed``.  The inertial term, which already vanishes
+smoothly as ``(n . v)^2``, is not scaled.
+
+Batches: ``evaluate_batch`` takes B poses of one body (or of B bodies of a
+batched body, pose ``k`` moving body ``k``), optionally with one surface
+height per pose (many environments); the cost per pose is that of one
+``evaluate`` without the call overhead.  The kernels run in the calling
+thread (they release the GIL, so threads can share the work).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from terradyn.conventions import PARALLEL_TOLERANCE, frame_2d
+from terradyn.forces import _first_order_table, cohesive_depth, element_stresses
+from terradyn.forces3d import vertical_scale
+from terradyn.jit import compiled
+from terradyn.laws.fourier import first_order_alpha
+from terradyn.laws.rft3d import RFT3DLaw, rft3d_stress
+from terradyn.simulate3d import medium_parameters
+
+__all__ = ["Evaluator"]
+
+#: square of the leading tolerance (the comparison is done on squares)
+_TOLERANCE2 = PARALLEL_TOLERANCE * PARALLEL_TOLERANCE
+
+# columns of the packed 3D body table: centre (0..2), normal (3..5), area (6)
+_COLUMNS_3D = 7
+# columns of the packed 2D body table: centre (0, 1), normal (2, 3), area (4)
+_COLUMNS_2D = 5
+
+
+# ----------------------------------------------------------------------------------------
+# compiled kernels
+# ----------------------------------------------------------------------------------------
+
+
+@compiled
+def _not_finite(values):
+    """True when any entry of ``values`` (any shape, flattened) is NaN or infinite."""
+    total = 0.0
+    for value in values.flat:
+        total += value * 0.0  # 0 for finite values, NaN otherwise
+    return total != total
+
+
+@compiled
+def _leads_3d(dot, speed2, closed):
+    """The 3D leading test of :mod:`terradyn.forces3d` (as in
+    ``simulate3d._rigid_rft3d_steps``): ``n . v > PARALLEL_TOLERANCE |v|`` on
+    squares for a closed body, any motion for an open shell; at rest
+    (``|v|^2 = 0``, also by underflow) nothing leads."""
+    if closed:
+        return (dot > 0.0) & (dot * dot > _TOLERANCE2 * speed2) & (speed2 > 0.0)
+    return speed2 > 0.0
+
+
+@compiled
+def _facing(nx, ny, nz, dot, closed):
+    """The normal (and ``n . v``) of the face that meets the medium: an open
+    shell meets it with the side facing its motion (:mod:`terradyn.forces3d`)."""
+    if not closed and dot < 0.0:
+        return -nx, -ny, -nz, -dot
+    return nx, ny, nz, dot
+
+
+@compiled
+def _rft3d_pose(body, m, position, velocity, omega, point, coefficients, parameters, height):
+    """Force and moment of one pose under 3D-RFT: ``(fx, fy, fz, mx, my, mz)``.
+
+    The per-element rules of ``simulate3d._rigid_rft3d_steps``, tested
+    cheapest first (submerged, then leading).  ``parameters`` = (surface
+    friction or -1, closed, extra depth [m], lambda rho [kg/m^3], rest speed
+    [m/s]).  The element loop is written out in this one function: the same
+    loop through helpers returning the element state was 30 % slower
+    (measured)."""
+    friction, closed = parameters[0], parameters[1] != 0.0
+    extra_depth, inertia, rest_speed = parameters[2], parameters[3], parameters[4]
+    if (
+        _not_finite(m)
+        | _not_finite(position)
+        | _not_finite(velocity)
+        | _not_finite(omega)
+        | (height * 0.0 != 0.0)
+    ):
+        return np.nan, np.nan, np.nan, np.nan, np.nan, np.nan
+    m00, m01, m02 = m[0, 0], m[0, 1], m[0, 2]
+    m10, m11, m12 = m[1, 0], m[1, 1], m[1, 2]
+    m20, m21, m22 = m[2, 0], m[2, 1], m[2, 2]
+    lx = m00 * point[0] + m01 * point[1] + m02 * point[2]
+    ly = m10 * point[0] + m11 * point[1] + m12 * point[2]
+    lz = m20 * point[0] + m21 * point[1] + m22 * point[2]
+    pz = position[2]
+    v0x, v0y, v0z = velocity[0], velocity[1], velocity[2]
+    wx, wy, wz = omega[0], omega[1], omega[2]
+    fx = fy = fz = 0.0
+    mx = my = mz = 0.0
+    for i in range(body.shape[0]):
+        cx, cy, cz = body[i, 0], body[i, 1], body[i, 2]
+        oz = m20 * cx + m21 * cy + m22 * cz
+        depth = height - (oz + pz)
+        a = body[i, 6]
+        if not ((depth > 0.0) & (a > 0.0)):
+            continue
+        ox = m00 * cx + m01 * cy + m02 * cz
+        oy = m10 * cx + m11 * cy + m12 * cz
+        bx, by, bz = body[i, 3], body[i, 4], body[i, 5]
+        nx = m00 * bx + m01 * by + m02 * bz
+        ny = m10 * bx + m11 * by + m12 * bz
+        nz = m20 * bx + m21 * by + m22 * bz
+        vx = v0x + (wy * oz - wz * oy)
+        vy = v0y + (wz * ox - wx * oz)
+        vz = v0z + (wx * oy - wy * ox)
+        dot = nx * vx + ny * vy + nz * vz
+        speed2 = vx * vx + vy * vy + vz * vz
+        if not _leads_3d(dot, speed2, closed):
+            continue
+        nx, ny, nz, dot = _facing(nx, ny, nz, dot, closed)
+        speed = math.sqrt(speed2)
+        inverse = 1.0 / speed
+        sx, sy, sz = rft3d_stress(
+            nx, ny, nz, vx * inverse, vy * inverse, vz * inverse, coefficients, friction
+        )
+        effective = depth + extra_depth
+        if speed < rest_speed:  # the rest ramp (module notes)
+            effective = effective * (speed / rest_speed)
+        sx, sy, sz = sx * effective, sy * effective, sz * effective
+        if inertia != 0.0:
+            push = inertia * dot * dot
+            sx, sy, sz = sx - push * nx, sy - push * ny, sz - push * nz
+        ex, ey, ez = sx * a, sy * a, sz * a
+        rx, ry, rz = ox - lx, oy - ly, oz - lz
+        fx += ex
+        fy += ey
+        fz += ez
+        mx += ry * ez - rz * ey
+        my += rz * ex - rx * ez
+        mz += rx * ey - ry * ex
+    return fx, fy, fz, mx, my, mz
+
+
+@compiled
+def _rft3d_single(
+    body, m, position, velocity, omega, point, coefficients, parameters, height, force, moment
+):
+    """:func:`_rft3d_pose` into ``force`` (3,) and ``moment`` (3,)."""
+    force[0], force[1], force[2], moment[0], moment[1], moment[2] = _rft3d_pose(
+        body, m, position, velocity, omega, point, coefficients, parameters, height
+    )
+
+
+@compiled
+def _rft3d_batch(
+    bodies, matrices, positions, velocities, omegas, point, coefficients, parameters, heights,
+    forces, moments,
+):  # fmt: skip
+    """:func:`_rft3d_pose` for each pose ``k``: body ``k`` of ``bodies`` (or
+    the only one), surface height ``heights[k]`` (or the only one)."""
+    several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
+    for k in range(matrices.shape[0]):
+        body = bodies[k] if several_bodies else bodies[0]
+        height = heights[k] if several_heights else heights[0]
+        (forces[k, 0], forces[k, 1], forces[k, 2],
+         moments[k, 0], moments[k, 1], moments[k, 2]) = _rft3d_pose(
+            body, matrices[k], positions[k], velocities[k], omegas[k], point, coefficients,
+            parameters, height,
+        )  # fmt: skip
+
+
+@compiled
+def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, heights, out):
+    """Element states of every pose for the NumPy law path, into ``out``
+    (B, n, 13): offset from the moment point (3), facing normal (3),
+    velocity (3), ``n . v``, ``|v|``, depth and 1.0 where the element carries
+    stress (0.0 elsewhere), by the rules of :func:`_rft3d_pose`; a pose with a
+    non-finite entry is all NaN."""
+    several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
+    for k in range(matrices.shape[0]):
+        body = bodies[k] if several_bodies else bodies[0]
+        height = heights[k] if several_heights else heights[0]
+        m, p, v, w = matrices[k], positions[k], velocities[k], omegas[k]
+        if (
+            _not_finite(m)
+            | _not_finite(p)
+            | _not_finite(v)
+            | _not_finite(w)
+            | (height * 0.0 != 0.0)
+        ):
+            out[k] = np.nan
+            continue
+        lx = m[0, 0] * point[0] + m[0, 1] * point[1] + m[0, 2] * point[2]
+        ly = m[1, 0] * point[0] + m[1, 1] * point[1] + m[1, 2] * point[2]
+        lz = m[2, 0] * point[0] + m[2, 1] * point[1] + m[2, 2] * point[2]
+        for i in range(body.shape[0]):
+            cx, cy, cz = body[i, 0], body[i, 1], body[i, 2]
+            ox = m[0, 0] * cx + m[0, 1] * cy + m[0, 2] * cz
+            oy = m[1, 0] * cx + m[1, 1] * cy + m[1, 2] * cz
+            oz = m[2, 0] * cx + m[2, 1] * cy + m[2, 2] * cz
+            bx, by, bz = body[i, 3], body[i, 4], body[i, 5]
+            nx = m[0, 0] * bx + m[0, 1] * by + m[0, 2] * bz
+            ny = m[1, 0] * bx + m[1, 1] * by + m[1, 2] * bz
+            nz = m[2, 0] * bx + m[2, 1] * by + m[2, 2] * bz
+            vx = v[0] + (w[1] * oz - w[2] * oy)
+            vy = v[1] + (w[2] * ox - w[0] * oz)
+            vz = v[2] + (w[0] * oy - w[1] * ox)
+            dot = nx * vx + ny * vy + nz * vz
+            speed2 = vx * vx + vy * vy + vz * vz
+            depth = height - (oz + p[2])
+            active = _leads_3d(dot, speed2, closed) & (depth > 0.0) & (body[i, 6] > 0.0)
+            nx, ny, nz, dot = _facing(nx, ny, nz, dot, closed)
+            row = out[k, i]
+            row[0], row[1], row[2] = ox - lx, oy - ly, oz - lz
+            row[3], row[4], row[5] = nx, ny, nz
+            row[6], row[7], row[8] = vx, vy, vz
+            row[9], row[10], row[11] = dot, math.sqrt(speed2), depth
+            row[12] = 1.0 if active else 0.0
+
+
+@compiled
+def _fourier2d_pose(body, angle, position, velocity, omega, point, table, parameters, height):
+    """Force and moment of one 2D pose under a first-order Fourier law:
+    ``(fx, fz, moment)``; the per-element arithmetic of
+    ``terradyn.forces._first_order_stress_loop``.
+
+    ``parameters`` = (two-sided, cohesive depth [m], rest speed [m/s])."""
+    two_sided, offset, rest_speed = parameters[0] != 0.0, parameters[1], parameters[2]
+    if (
+        _not_finite(position)
+        | _not_finite(velocity)
+        | ((angle * 0.0 != 0.0) | (omega * 0.0 != 0.0) | (height * 0.0 != 0.0))
+    ):
+        return np.nan, np.nan, np.nan
+    c, s = math.cos(angle), math.sin(angle)
+    lx = c * point[0] - s * point[1]
+    lz = s * point[0] + c * point[1]
+    pz, v0x, v0z = position[1], velocity[0], velocity[1]
+    fx = fz = moment = 0.0
+    for i in range(body.shape[0]):
+        cx, cz = body[i, 0], body[i, 1]
+        ox = c * cx - s * cz
+        oz = s * cx + c * cz
+        depth = height - (oz + pz)
+        a = body[i, 4]
+        if not ((depth > 0.0) & (a > 0.0)):
+            continue
+        bx, bz = body[i, 2], body[i, 3]
+        nx = c * bx - s * bz
+        nz = s * bx + c * bz
+        vx = v0x - omega * oz
+        vz = v0z + omega * ox
+        c2b, s2b, cg, sg, sign, lead = frame_2d(nx, nz, vx, vz, two_sided)
+        if not lead:
+            continue
+        alpha_x, alpha_z = first_order_alpha(c2b, s2b, cg, sg, table)
+        weight = depth + offset
+        if rest_speed > 0.0:
+            speed = math.sqrt(vx * vx + vz * vz)
+            if speed < rest_speed:  # the rest ramp (module notes)
+                weight = weight * (speed / rest_speed)
+        ex = ((-alpha_x * sign) * weight) * a
+        ez = (alpha_z * weight) * a
+        fx += ex
+        fz += ez
+        moment += (ox - lx) * ez - (oz - lz) * ex
+    return fx, fz, moment
+
+
+@compiled
+def _fourier2d_single(
+    body, angle, position, velocity, omega, point, table, parameters, height, force, moment
+):
+    """:func:`_fourier2d_pose` into ``force`` (2,) and ``moment`` (1,)."""
+    force[0], force[1], moment[0] = _fourier2d_pose(
+        body, angle, position, velocity, omega, point, table, parameters, height
+    )
+
+
+@compiled
+def _fourier2d_batch(
+    bodies, angles, positions, velocities, omegas, point, table, parameters, heights, forces,
+    moments,
+):  # fmt: skip
+    """:func:`_fourier2d_pose` for each pose (see :func:`_rft3d_batch`)."""
+    several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
+    for k in range(angles.shape[0]):
+        body = bodies[k] if several_bodies else bodies[0]
+        height = heights[k] if several_heights else heights[0]
+        forces[k, 0], forces[k, 1], moments[k] = _fourier2d_pose(
+            body, angles[k], positions[k], velocities[k], omegas[k], point, table, parameters,
+            height,
+        )  # fmt: skip
+
+
+@compiled
+def _states_2d(bodies, angles, positions, velocities, omegas, point, heights, out):
+    """Element states of every 2D pose for the general law path, into ``out``
+    (B, n, 8): offset from the moment point (2), normal (2), velocity (2),
+    ``|v|`` and depth; a pose with a non-finite entry is all NaN."""
+    several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
+    for k in range(angles.shape[0]):
+        body = bodies[k] if several_bodies else bodies[0]
+        height = heights[k] if several_heights else heights[0]
+        angle, omega = angles[k], omegas[k]
+        c, s = math.cos(angle), math.sin(angle)
+        lx = c * point[0] - s * point[1]
+        lz = s * point[0] + c * point[1]
+        for i in range(body.shape[0]):
+            cx, cz, bx, bz = body[i, 0], body[i, 1], body[i, 2], body[i, 3]
+            ox = c * cx - s * cz
+            oz = s * cx + c * cz
+            vx = velocities[k, 0] - omega * oz
+            vz = velocities[k, 1] + omega * ox
+            row = out[k, i]
+            row[0], row[1] = ox - lx, oz - lz
+            row[2], row[3] = c * bx - s * bz, s * bx + c * bz
+            row[4], row[5] = vx, vz
+            row[6] = math.sqrt(vx * vx + vz * vz)
+            row[7] = height - (oz + positions[k, 1])
+
+
+# ----------------------------------------------------------------------------------------
+# input checks (cheap: shapes and dtypes only)
+# ----------------------------------------------------------------------------------------
+
+
+def _array(value, name, shape, unit):
+    """``value`` as a C-contiguous float64 array of ``shape`` (a None entry:
+    any size), or ValueError naming ``name``."""
+    try:
+        array = np.ascontiguousarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected numbers {unit}, got {type(value).__name__}") from None
+    if array.shape == shape:
+        return array
+    if np.ndim(value) == len(shape) and all(
+        s is None or s == t for s, t in zip(shape, array.shape, strict=True)
+    ):
+        return array
+    expected = ", ".join("B" if s is None else str(s) for s in shape)
+    expected = f"({expected},)" if len(shape) == 1 else f"({expected})"
+    raise ValueError(f"{name}: expected shape {expected} {unit}, got {np.shape(value)}")
+
+
+def _matrices(value, name, shape):
+    """Rotation matrices from an array or anything with ``.as_matrix()``."""
+    if not isinstance(value, np.ndarray) and hasattr(value, "as_matrix"):
+        value = value.as_matrix()
+    return _array(value, name, shape, "(rotation matrices, body -> world)")
+
+
+def _output(value, name, shape):
+    if (
+        not isinstance(value, np.ndarray)
+        or value.dtype != np.float64
+        or not value.flags.c_contiguous
+        or not value.flags.writeable
+        or value.shape != shape
+    ):
+        got = (
+            f"{value.dtype} array of shape {value.shape}"
+            if isinstance(value, np.ndarray)
+            else type(value).__name__
+        )
+        raise ValueError(
+            f"{name}: expected a writeable C-contiguous float64 array of shape {shape}, got {got}"
+        )
+    return value
+
+
+def _finite_number(value, name, unit, *, minimum=None):
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a number {unit}, got {value!r}") from None
+    if not math.isfinite(number) or (minimum is not None and number < minimum):
+        bound = "" if minimum is None else f" >= {minimum}"
+        raise ValueError(f"{name}: expected a finite number{bound} {unit}, got {number}")
+    return number
+
+
+def _body_tables(body):
+    """Packed (nb, n, 7) or (nb, n, 5) table of a single or batched body, and
+    its dimension, count, number of bodies and closedness."""
+    try:
+        centres = np.asarray(body.centres, dtype=float)
+        normals = np.asarray(body.normals, dtype=float)
+        areas = np.asarray(body.areas, dtype=float)
+    except AttributeError:
+        raise TypeError(
+            f"body: expected elements with centres, normals and areas, got {type(body).__name__}"
+        ) from None
+    if centres.ndim not in (2, 3) or centres.shape[-1] not in (2, 3):
+        raise ValueError(
+            f"body: expected centres of shape (n, d) or (B, n, d) with d = 2 or 3, "
+            f"got {centres.shape}"
+        )
+    if normals.shape != centres.shape or areas.shape != centres.shape[:-1]:
+        raise ValueError(
+            f"body: expected normals {centres.shape} and areas {centres.shape[:-1]}, "
+            f"got {normals.shape} and {areas.shape}"
+        )
+    dimension = centres.shape[-1]
+    closed = bool(getattr(body, "closed", not getattr(body, "two_sided", False)))
+    table = np.concatenate([centres, normals, areas[..., None]], axis=-1)
+    if table.ndim == 2:
+        table = table[None]
+    return np.ascontiguousarray(table), dimension, closed
+
+
+# ----------------------------------------------------------------------------------------
+# the evaluator
+# ----------------------------------------------------------------------------------------
+
+
+class Evaluator:
+    """Force and moment of one body in one material, built once, evaluated
+    at any pose and velocity in microseconds (module notes).
+
+    Parameters
+    ----------
+    body : Elements or Elements3D
+        A 2D (x, z) or 3D body in its own frame, or a batch of ``B0`` bodies
+        (batch shape ``(B0,)``, e.g. padded by zero-area elements) for
+        :meth:`evaluate_batch`.  Only ``centres``, ``normals``, ``areas`` and
+        the closedness (``closed``, or ``not two_sided``) are read; the
+        arrays are copied once, so later changes to them are not seen.
+    material : Material or stress law
+        3D: anything :func:`terradyn.simulate3d.medium_parameters` accepts
+        (a 3D law, a 2D law through the Treers projection, or a Material,
+        which also supplies cohesion, density and inertia coefficient).
+        2D: a Material or law with ``alpha``.
+    surface_height : float
+        Height of the free surface [m] (default for every pose).
+    inertia : bool
+        3D only: add the dynamic-RFT inertial stress (needs the material's
+        density and inertia coefficient).
+    moment_point : array_like, shape (d,), optional
+        Body-frame point the moment is taken about [m] (default the body
+        frame's origin); it moves with the body.
+    rest_speed : float
+        Speed [m/s] below which an element's quasi-static stress is ramped
+        down linearly to 0 at rest (module notes, "Rest rule"); 0 (default)
+        turns the ramp off.
+
+    Raises
+    ------
+    TypeError
+        ``body`` without element arrays, ``material`` that is no stress law.
+    ValueError
+        Inconsistent body arrays, a non-finite option, ``inertia`` without
+        the material's density or inertia coefficient or in 2D.
+
+    Examples
+    --------
+    >>> import numpy as np, terradyn as td
+    >>> from terradyn.laws import RFT3DLaw
+    >>> pad = td.geometry3d.disk(diameter=0.1, n_around=32)
+    >>> evaluator = Evaluator(pad, RFT3DLaw(1e6))
+    >>> force, moment = evaluator.evaluate([0, 0, -0.05], np.eye(3), [0, 0, -0.01], [0, 0, 0])
+    >>> area = 16 * np.sin(2 * np.pi / 32) * 0.05**2         # bottom polygon [m^2]
+    >>> round(float(force[2] / (0.875760758e6 * area * 0.05)), 9)
+    1.0
+    """
+
+    def __init__(
+        self, body, material, *, surface_height=0.0, inertia=False, moment_point=None,
+        rest_speed=0.0,
+    ):  # fmt: skip
+        tables, dimension, closed = _body_tables(body)
+        self._tables = tables
+        self._table = tables[0]  # the single body's (n, columns) table
+        self.dimension = dimension
+        self.closed = closed
+        self.surface_height = _finite_number(surface_height, "surface_height", "[m]")
+        self.rest_speed = _finite_number(rest_speed, "rest_speed", "[m/s]", minimum=0.0)
+        self._heights = np.array([self.surface_height])
+        if moment_point is None:
+            self.moment_point = np.zeros(dimension)
+        else:
+            self.moment_point = _array(moment_point, "moment_point", (dimension,), "[m]").copy()
+        if not np.isfinite(self.moment_point).all():
+            raise ValueError(f"moment_point: expected finite values [m], got {self.moment_point}")
+        self.moment_point.setflags(write=False)
+        self.inertia = bool(inertia)
+        if dimension == 3:
+            self._build_3d(material)
+        else:
+            self._build_2d(material)
+
+    # -- construction ------------------------------------------------------------------
+
+    def _build_3d(self, material):
+        law, cohesion, inertial, _ = medium_parameters(material, inertia=self.inertia)
+        self.law = law
+        self._extra_depth = cohesion / vertical_scale(law) if cohesion else 0.0
+        self._inertial = float(inertial)
+        self.compiled = isinstance(law, RFT3DLaw)
+        if self.compiled:
+            friction = -1.0 if law.surface_friction is None else law.surface_friction
+            self._coefficients = np.ascontiguousarray(law.scaled_coefficients)
+            self._parameters = np.array(
+                [friction, float(self.closed), self._extra_depth, self._inertial, self.rest_speed]
+            )
+
+    def _build_2d(self, material):
+        if self.inertia:
+            raise ValueError("inertia: the 2D core has no inertial term; use inertia=False")
+        if not hasattr(material, "alpha"):
+            raise TypeError(
+                f"material: expected a Material or 2D stress law with .alpha(), "
+                f"got {type(material).__name__}"
+            )
+        self.law = material
+        table = _first_order_table(material)
+        self.compiled = table is not None
+        self._offset = cohesive_depth(material)
+        if self.compiled:
+            self._coefficients = np.ascontiguousarray(table, dtype=float)
+            self._parameters = np.array([float(not self.closed), self._offset, self.rest_speed])
+
+    # -- properties --------------------------------------------------------------------
+
+    @property
+    def count(self):
+        """Elements per body (padding included)."""
+        return self._tables.shape[1]
+
+    @property
+    def bodies(self):
+        """Number of bodies (1 for a single body)."""
+        return self._tables.shape[0]
+
+    def __repr__(self):
+        kind = "compiled" if self.compiled else "NumPy law"
+        return (
+            f"Evaluator({self.dimension}D, {self.bodies} x {self.count} elements, "
+            f"{type(self.law).__name__} ({kind}), surface_height={self.surface_height})"
+        )
+
+    # -- one pose ----------------------------------------------------------------------
+
+    def evaluate(self, position, orientation, velocity, angular_velocity, *, out=None):
+        """Force and moment at one pose and velocity.
+
+        Parameters
+        ----------
+        position : array_like, shape (d,)
+            Body-frame origin in the world [m].
+        orientation : array_like, shape (3, 3), or float
+            3D: rotation matrix body -> world [-] (anything with
+            ``.as_matrix()`` is converted; it is trusted to be a rotation).
+            2D: angle [rad], counter-clockwise.
+        velocity : array_like, shape (d,)
+            Velocity of the body-frame origin [m/s].
+        angular_velocity : array_like, shape (3,), or float
+            World frame [rad/s] (2D: counter-clockwise, scalar).
+        out : tuple of numpy.ndarray, optional
+            ``(force, moment)`` to fill: float64 arrays of shape (d,) and,
+            in 3D, (3,), in 2D () or (1,).  They are returned.
+
+        Returns
+        -------
+        force : numpy.ndarray, shape (d,)
+            [N], world frame.
+        moment : numpy.ndarray, shape (3,), or float
+            About the moving body point ``moment_point`` [N m], world
+            components (2D: counter-clockwise scalar).
+
+        Raises
+        ------
+        ValueError
+            An argument of the wrong shape (the message names it), or a
+            batched body (use :meth:`evaluate_batch`).
+        """
+        if self._tables.shape[0] != 1:
+            raise ValueError(
+                f"body: the evaluator holds {self._tables.shape[0]} bodies; "
+                "use evaluate_batch (pose k moves body k)"
+            )
+        d = self.dimension
+        position = _array(position, "position", (d,), "[m]")
+        velocity = _array(velocity, "velocity", (d,), "[m/s]")
+        if d == 3:
+            orientation = _matrices(orientation, "orientation", (3, 3))
+            angular_velocity = _array(angular_velocity, "angular_velocity", (3,), "[rad/s]")
+        else:
+            orientation = _scalar(orientation, "orientation", "(angle [rad])")
+            angular_velocity = _scalar(angular_velocity, "angular_velocity", "[rad/s]")
+        if out is None:
+            force, moment = np.empty(d), np.empty(3 if d == 3 else 1)
+            scalar = d == 2
+        else:
+            force, moment, scalar = self._single_outputs(out)
+        self.evaluate_unchecked(position, orientation, velocity, angular_velocity, force, moment)
+        if scalar:
+            return force, float(moment[0])
+        return (force, moment) if out is None else out
+
+    def _single_outputs(self, out):
+        try:
+            force, moment = out
+        except (TypeError, ValueError):
+            raise ValueError("out: expected a tuple (force, moment) of arrays") from None
+        d = self.dimension
+        force = _output(force, "out[0] (force)", (d,))
+        if d == 3:
+            return force, _output(moment, "out[1] (moment)", (3,)), False
+        if isinstance(moment, np.ndarray) and moment.shape == ():
+            _output(moment.reshape(1), "out[1] (moment)", (1,))
+            return force, moment.reshape(1), False
+        return force, _output(moment, "out[1] (moment)", (1,)), False
+
+    def evaluate_unchecked(self, position, orientation, velocity, angular_velocity, force, moment):
+        """:meth:`evaluate` without checks or conversions, into given arrays.
+
+        All arrays must be C-contiguous float64 of the documented shapes
+        (``moment`` of shape (1,) in 2D, where ``orientation`` and
+        ``angular_velocity`` are Python floats); nothing is checked, a wrong
+        shape gives wrong numbers or a numba typing error.  Returns None.
+        """
+        if self.compiled:
+            kernel = _rft3d_single if self.dimension == 3 else _fourier2d_single
+            kernel(
+                self._table, orientation, position, velocity, angular_velocity,
+                self.moment_point, self._coefficients, self._parameters, self.surface_height,
+                force, moment,
+            )  # fmt: skip
+            return
+        if self.dimension == 3:
+            forces, moments = self._numpy_3d(
+                orientation[None], position[None], velocity[None], angular_velocity[None],
+                self._heights,
+            )  # fmt: skip
+            force[:], moment[:] = forces[0], moments[0]
+        else:
+            forces, moments = self._numpy_2d(
+                np.array([orientation]), position[None], velocity[None],
+                np.array([angular_velocity]), self._heights,
+            )  # fmt: skip
+            force[:], moment[0] = forces[0], moments[0]
+
+    # -- many poses --------------------------------------------------------------------
+
+    def evaluate_batch(
+        self, positions, orientations, velocities, angular_velocities, *, surface_heights=None,
+        out=None,
+    ):  # fmt: skip
+        """Force and moment at B poses: one compiled pass (module notes).
+
+        Parameters
+        ----------
+        positions : array_like, shape (B, d)
+            [m].
+        orientations : array_like, shape (B, 3, 3), or (B,)
+            Rotation matrices body -> world (anything with ``.as_matrix()``
+            is converted), or 2D angles [rad].
+        velocities : array_like, shape (B, d)
+            [m/s].
+        angular_velocities : array_like, shape (B, 3), or (B,)
+            World frame [rad/s].
+        surface_heights : array_like, shape (B,), optional
+            One free-surface height per pose [m] (many environments);
+            default the evaluator's ``surface_height``.
+        out : tuple of numpy.ndarray, optional
+            ``(forces (B, d), moments (B, 3) or (B,))``, float64,
+            C-contiguous; filled and returned.
+
+        Returns
+        -------
+        forces : numpy.ndarray, shape (B, d)
+            [N].
+        moments : numpy.ndarray, shape (B, 3), or (B,)
+            [N m] about the moving ``moment_point``.
+
+        Raises
+        ------
+        ValueError
+            An argument of the wrong shape or batch size (named), or a
+            batched body with a number of poses other than its number of
+            bodies.
+        """
+        d = self.dimension
+        positions = _array(positions, "positions", (None, d), "[m]")
+        size = positions.shape[0]
+        velocities = _array(velocities, "velocities", (size, d), "[m/s]")
+        if d == 3:
+            orientations = _matrices(orientations, "orientations", (size, 3, 3))
+            angular_velocities = _array(
+                angular_velocities, "angular_velocities", (size, 3), "[rad/s]"
+            )
+        else:
+            orientations = _array(orientations, "orientations", (size,), "(angles [rad])")
+            angular_velocities = _array(
+                angular_velocities, "angular_velocities", (size,), "[rad/s]"
+            )
+        heights = (
+            self._heights
+            if surface_heights is None
+            else _array(surface_heights, "surface_heights", (size,), "[m]")
+        )
+        if self._tables.shape[0] != 1 and self._tables.shape[0] != size:
+            raise ValueError(
+                f"positions: the evaluator holds {self._tables.shape[0]} bodies (pose k moves "
+                f"body k), got {size} poses"
+            )
+        moment_shape = (size, 3) if d == 3 else (size,)
+        if out is None:
+            forces, moments = np.empty((size, d)), np.empty(moment_shape)
+        else:
+            try:
+                forces, moments = out
+            except (TypeError, ValueError):
+                raise ValueError("out: expected a tuple (forces, moments) of arrays") from None
+            forces = _output(forces, "out[0] (forces)", (size, d))
+            moments = _output(moments, "out[1] (moments)", moment_shape)
+        if size == 0:
+            return forces, moments
+        if self.compiled:
+            kernel = _rft3d_batch if d == 3 else _fourier2d_batch
+            kernel(
+                self._tables, orientations, positions, velocities, angular_velocities,
+                self.moment_point, self._coefficients, self._parameters, heights, forces,
+                moments,
+            )  # fmt: skip
+        elif d == 3:
+            forces[:], moments[:] = self._numpy_3d(
+                orientations, positions, velocities, angular_velocities, heights
+            )
+        else:
+            forces[:], moments[:] = self._numpy_2d(
+                orientations, positions, velocities, angular_velocities, heights
+            )
+        return forces, moments
+
+    # -- laws without a compiled table -------------------------------------------------
+
+    def _numpy_3d(self, matrices, positions, velocities, omegas, heights):
+        """Compiled element states, then the law's ``stress_per_depth`` on the
+        leading submerged subset (as ``simulate3d._Screen``)."""
+        size, n = matrices.shape[0], self.count
+        states = np.empty((size, n, 13))
+        _states_3d(
+            self._tables, matrices, positions, velocities, omegas, self.moment_point,
+            self.closed, heights, states,
+        )  # fmt: skip
+        flat = states.reshape(-1, 13)
+        active = np.flatnonzero(flat[:, 12] != 0.0)  # NaN rows (non-finite poses) included
+        rows = flat[active]
+        normals, velocity, speed = rows[:, 3:6], rows[:, 6:9], rows[:, 10]
+        if hasattr(self.law, "stress_components"):
+            inverse = 1.0 / speed
+            parts = self.law.stress_components(*normals.T, *(velocity * inverse[:, None]).T)
+            per_depth = np.stack(parts, axis=-1)
+        else:
+            per_depth = self.law.stress_per_depth(normals, velocity / speed[:, None])
+        effective = rows[:, 11] + self._extra_depth
+        if self.rest_speed > 0.0:
+            effective = effective * np.minimum(1.0, speed / self.rest_speed)
+        stresses = per_depth * effective[:, None]
+        if self._inertial:
+            stresses = stresses - (self._inertial * rows[:, 9] ** 2)[:, None] * normals
+        areas = self._tables[:, :, 6].reshape(-1)
+        if self._tables.shape[0] == 1:
+            areas = np.broadcast_to(areas, (size, n)).reshape(-1)
+        forces = stresses * areas[active][:, None]
+        moments = np.cross(rows[:, 0:3], forces)
+        step = active // n
+        force = np.zeros((size, 3))
+        moment = np.zeros((size, 3))
+        np.add.at(force, step, forces)
+        np.add.at(moment, step, moments)
+        return force, moment
+
+    def _numpy_2d(self, angles, positions, velocities, omegas, heights):
+        """Compiled element states, then :func:`terradyn.forces.element_stresses`
+        (the core's own rules for any law) and the resultants."""
+        size, n = angles.shape[0], self.count
+        states = np.empty((size, n, 8))
+        _states_2d(
+            self._tables, angles, positions, velocities, omegas, self.moment_point, heights,
+            states,
+        )  # fmt: skip
+        stresses, _ = element_stresses(
+            states[..., 2:4], states[..., 4:6], states[..., 7], self.law,
+            two_sided=not self.closed,
+        )  # fmt: skip
+        if self.rest_speed > 0.0:
+            stresses = stresses * np.minimum(1.0, states[..., 6] / self.rest_speed)[..., None]
+        forces = stresses * self._tables[:, :, 4][..., None]
+        lever = states[..., 0:2]
+        moment = np.sum(lever[..., 0] * forces[..., 1] - lever[..., 1] * forces[..., 0], axis=-1)
+        return forces.sum(axis=-2), moment
+
+
+def _scalar(value, name, unit):
+    """A Python float from a number or a 0-d array, or ValueError naming ``name``."""
+    if isinstance(value, float):
+        return value
+    if np.ndim(value) != 0:
+        raise ValueError(f"{name}: expected a scalar {unit}, got shape {np.shape(value)}")
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a number {unit}, got {value!r}") from None
