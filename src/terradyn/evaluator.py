@@ -113,13 +113,14 @@ def _facing(nx, ny, nz, dot, closed):
 
 
 @compiled
-def _rft3d_pose(body, m, position, velocity, omega, point, coefficients, parameters, height):
+def _rft3d_pose(body, m, position, velocity, omega, coefficients, parameters, height):
     """Force and moment of one pose under 3D-RFT: ``(fx, fy, fz, mx, my, mz)``.
 
     The per-element rules of ``simulate3d._rigid_rft3d_steps``, tested
     cheapest first (submerged, then leading).  ``parameters`` = (surface
     friction or -1, closed, extra depth [m], lambda rho [kg/m^3], rest speed
-    [m/s]).  The element loop is written out in this one function: the same
+    [m/s], moment point (3) [m]): one array, so that a call unboxes few
+    arguments.  The element loop is written out in this one function: the same
     loop through helpers returning the element state was 30 % slower
     (measured)."""
     friction, closed = parameters[0], parameters[1] != 0.0
@@ -135,9 +136,10 @@ def _rft3d_pose(body, m, position, velocity, omega, point, coefficients, paramet
     m00, m01, m02 = m[0, 0], m[0, 1], m[0, 2]
     m10, m11, m12 = m[1, 0], m[1, 1], m[1, 2]
     m20, m21, m22 = m[2, 0], m[2, 1], m[2, 2]
-    lx = m00 * point[0] + m01 * point[1] + m02 * point[2]
-    ly = m10 * point[0] + m11 * point[1] + m12 * point[2]
-    lz = m20 * point[0] + m21 * point[1] + m22 * point[2]
+    qx, qy, qz = parameters[5], parameters[6], parameters[7]
+    lx = m00 * qx + m01 * qy + m02 * qz
+    ly = m10 * qx + m11 * qy + m12 * qz
+    lz = m20 * qx + m21 * qy + m22 * qz
     pz = position[2]
     v0x, v0y, v0z = velocity[0], velocity[1], velocity[2]
     wx, wy, wz = omega[0], omega[1], omega[2]
@@ -189,18 +191,18 @@ def _rft3d_pose(body, m, position, velocity, omega, point, coefficients, paramet
 
 @compiled
 def _rft3d_single(
-    body, m, position, velocity, omega, point, coefficients, parameters, height, force, moment
+    body, m, position, velocity, omega, coefficients, parameters, height, force, moment
 ):
     """:func:`_rft3d_pose` into ``force`` (3,) and ``moment`` (3,)."""
     force[0], force[1], force[2], moment[0], moment[1], moment[2] = _rft3d_pose(
-        body, m, position, velocity, omega, point, coefficients, parameters, height
+        body, m, position, velocity, omega, coefficients, parameters, height
     )
 
 
 @compiled
 def _rft3d_batch(
-    bodies, matrices, positions, velocities, omegas, point, coefficients, parameters, heights,
-    forces, moments,
+    bodies, matrices, positions, velocities, omegas, coefficients, parameters, heights, forces,
+    moments,
 ):  # fmt: skip
     """:func:`_rft3d_pose` for each pose ``k``: body ``k`` of ``bodies`` (or
     the only one), surface height ``heights[k]`` (or the only one)."""
@@ -210,8 +212,8 @@ def _rft3d_batch(
         height = heights[k] if several_heights else heights[0]
         (forces[k, 0], forces[k, 1], forces[k, 2],
          moments[k, 0], moments[k, 1], moments[k, 2]) = _rft3d_pose(
-            body, matrices[k], positions[k], velocities[k], omegas[k], point, coefficients,
-            parameters, height,
+            body, matrices[k], positions[k], velocities[k], omegas[k], coefficients, parameters,
+            height,
         )  # fmt: skip
 
 
@@ -265,12 +267,13 @@ def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, h
 
 
 @compiled
-def _fourier2d_pose(body, angle, position, velocity, omega, point, table, parameters, height):
+def _fourier2d_pose(body, angle, position, velocity, omega, table, parameters, height):
     """Force and moment of one 2D pose under a first-order Fourier law:
     ``(fx, fz, moment)``; the per-element arithmetic of
     ``terradyn.forces._first_order_stress_loop``.
 
-    ``parameters`` = (two-sided, cohesive depth [m], rest speed [m/s])."""
+    ``parameters`` = (two-sided, cohesive depth [m], rest speed [m/s], moment
+    point (2) [m])."""
     two_sided, offset, rest_speed = parameters[0] != 0.0, parameters[1], parameters[2]
     if (
         _not_finite(position)
@@ -279,8 +282,8 @@ def _fourier2d_pose(body, angle, position, velocity, omega, point, table, parame
     ):
         return np.nan, np.nan, np.nan
     c, s = math.cos(angle), math.sin(angle)
-    lx = c * point[0] - s * point[1]
-    lz = s * point[0] + c * point[1]
+    lx = c * parameters[3] - s * parameters[4]
+    lz = s * parameters[3] + c * parameters[4]
     pz, v0x, v0z = position[1], velocity[0], velocity[1]
     fx = fz = moment = 0.0
     for i in range(body.shape[0]):
@@ -315,18 +318,17 @@ def _fourier2d_pose(body, angle, position, velocity, omega, point, table, parame
 
 @compiled
 def _fourier2d_single(
-    body, angle, position, velocity, omega, point, table, parameters, height, force, moment
+    body, angle, position, velocity, omega, table, parameters, height, force, moment
 ):
     """:func:`_fourier2d_pose` into ``force`` (2,) and ``moment`` (1,)."""
     force[0], force[1], moment[0] = _fourier2d_pose(
-        body, angle, position, velocity, omega, point, table, parameters, height
+        body, angle, position, velocity, omega, table, parameters, height
     )
 
 
 @compiled
 def _fourier2d_batch(
-    bodies, angles, positions, velocities, omegas, point, table, parameters, heights, forces,
-    moments,
+    bodies, angles, positions, velocities, omegas, table, parameters, heights, forces, moments,
 ):  # fmt: skip
     """:func:`_fourier2d_pose` for each pose (see :func:`_rft3d_batch`)."""
     several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
@@ -334,8 +336,7 @@ def _fourier2d_batch(
         body = bodies[k] if several_bodies else bodies[0]
         height = heights[k] if several_heights else heights[0]
         forces[k, 0], forces[k, 1], moments[k] = _fourier2d_pose(
-            body, angles[k], positions[k], velocities[k], omegas[k], point, table, parameters,
-            height,
+            body, angles[k], positions[k], velocities[k], omegas[k], table, parameters, height,
         )  # fmt: skip
 
 
@@ -530,6 +531,8 @@ class Evaluator:
             raise ValueError(f"moment_point: expected finite values [m], got {self.moment_point}")
         self.moment_point.setflags(write=False)
         self.inertia = bool(inertia)
+        self._batched = tables.shape[0] != 1
+        self._single_kernel = self._batch_kernel = None  # the NumPy law path
         if dimension == 3:
             self._build_3d(material)
         else:
@@ -547,8 +550,10 @@ class Evaluator:
             friction = -1.0 if law.surface_friction is None else law.surface_friction
             self._coefficients = np.ascontiguousarray(law.scaled_coefficients)
             self._parameters = np.array(
-                [friction, float(self.closed), self._extra_depth, self._inertial, self.rest_speed]
-            )
+                [friction, float(self.closed), self._extra_depth, self._inertial, self.rest_speed,
+                 *self.moment_point]
+            )  # fmt: skip
+            self._single_kernel, self._batch_kernel = _rft3d_single, _rft3d_batch
 
     def _build_2d(self, material):
         if self.inertia:
@@ -564,7 +569,10 @@ class Evaluator:
         self._offset = cohesive_depth(material)
         if self.compiled:
             self._coefficients = np.ascontiguousarray(table, dtype=float)
-            self._parameters = np.array([float(not self.closed), self._offset, self.rest_speed])
+            self._parameters = np.array(
+                [float(not self.closed), self._offset, self.rest_speed, *self.moment_point]
+            )
+            self._single_kernel, self._batch_kernel = _fourier2d_single, _fourier2d_batch
 
     # -- properties --------------------------------------------------------------------
 
@@ -620,7 +628,7 @@ class Evaluator:
             An argument of the wrong shape (the message names it), or a
             batched body (use :meth:`evaluate_batch`).
         """
-        if self._tables.shape[0] != 1:
+        if self._batched:
             raise ValueError(
                 f"body: the evaluator holds {self._tables.shape[0]} bodies; "
                 "use evaluate_batch (pose k moves body k)"
@@ -639,7 +647,16 @@ class Evaluator:
             scalar = d == 2
         else:
             force, moment, scalar = self._single_outputs(out)
-        self.evaluate_unchecked(position, orientation, velocity, angular_velocity, force, moment)
+        kernel = self._single_kernel
+        if kernel is None:
+            self.evaluate_unchecked(
+                position, orientation, velocity, angular_velocity, force, moment
+            )
+        else:  # the call of evaluate_unchecked, written out: one Python call fewer
+            kernel(
+                self._table, orientation, position, velocity, angular_velocity,
+                self._coefficients, self._parameters, self.surface_height, force, moment,
+            )  # fmt: skip
         if scalar:
             return force, float(moment[0])
         return (force, moment) if out is None else out
@@ -666,12 +683,11 @@ class Evaluator:
         ``angular_velocity`` are Python floats); nothing is checked, a wrong
         shape gives wrong numbers or a numba typing error.  Returns None.
         """
-        if self.compiled:
-            kernel = _rft3d_single if self.dimension == 3 else _fourier2d_single
+        kernel = self._single_kernel
+        if kernel is not None:
             kernel(
                 self._table, orientation, position, velocity, angular_velocity,
-                self.moment_point, self._coefficients, self._parameters, self.surface_height,
-                force, moment,
+                self._coefficients, self._parameters, self.surface_height, force, moment,
             )  # fmt: skip
             return
         if self.dimension == 3:
@@ -763,12 +779,10 @@ class Evaluator:
             moments = _output(moments, "out[1] (moments)", moment_shape)
         if size == 0:
             return forces, moments
-        if self.compiled:
-            kernel = _rft3d_batch if d == 3 else _fourier2d_batch
-            kernel(
+        if self._batch_kernel is not None:
+            self._batch_kernel(
                 self._tables, orientations, positions, velocities, angular_velocities,
-                self.moment_point, self._coefficients, self._parameters, heights, forces,
-                moments,
+                self._coefficients, self._parameters, heights, forces, moments,
             )  # fmt: skip
         elif d == 3:
             forces[:], moments[:] = self._numpy_3d(
