@@ -395,3 +395,5 @@ def test_invalid_inputs_name_the_argument():
         Evaluator(td.geometry.wedge(length=0.05, height=0.02, width=0.03), object())
     with pytest.raises(TypeError, match=r"^body"):
         Evaluator(object(), LI)
+    with pytest.raises(AttributeError, match=r"^surface_height: an Evaluator cannot be changed"):
+        evaluator.surface_height = 1.0

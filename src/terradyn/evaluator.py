@@ -499,6 +499,27 @@ class Evaluator:
         Inconsistent body arrays, a non-finite option, ``inertia`` without
         the material's density or inertia coefficient or in 2D.
 
+    Attributes
+    ----------
+    dimension : int
+        2 or 3.
+    closed : bool
+        Closed body (outward normals) or open two-sided shell/profile.
+    law : object
+        The law evaluated: in 3D the 3D law of ``material``
+        (:func:`terradyn.laws.as_law3d`), in 2D ``material`` itself.
+    compiled : bool
+        True when the fused compiled kernel is used (3D-RFT, first-order
+        Fourier laws); False for the NumPy law path (slower, same rules).
+    surface_height, rest_speed, moment_point, inertia
+        The options, as given.
+
+    Notes
+    -----
+    An evaluator cannot be changed after construction (its settings are
+    packed into its kernel tables); build a new one instead.  It holds no
+    scratch memory, so threads may share it.
+
     Examples
     --------
     >>> import numpy as np, terradyn as td
@@ -537,6 +558,15 @@ class Evaluator:
             self._build_3d(material)
         else:
             self._build_2d(material)
+        self._frozen = True
+
+    def __setattr__(self, name, value):
+        if getattr(self, "_frozen", False):
+            raise AttributeError(
+                f"{name}: an Evaluator cannot be changed (its settings are packed into its "
+                "kernel tables); build a new one"
+            )
+        object.__setattr__(self, name, value)
 
     # -- construction ------------------------------------------------------------------
 
