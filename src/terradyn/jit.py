@@ -65,6 +65,7 @@ KERNEL_SOURCES = (
     "simulate3d.py",
     "binning.py",
     "shadowing3d.py",
+    "evaluator.py",
 )
 
 _PACKAGE = Path(__file__).resolve().parent
