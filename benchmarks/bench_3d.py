@@ -20,8 +20,8 @@ import time
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from terradyn.geometry3d import sphere
-from terradyn.kinematics3d import Motion3D
+from terradyn.geometry import sphere
+from terradyn.kinematics import Motion
 from terradyn.laws.rft3d import AGARWAL2023_COEFFICIENTS, RFT3DLaw
 from terradyn.simulate3d import simulate_3d
 
@@ -58,7 +58,7 @@ def loop_forces(body, motion, scale, steps):
     centres, normals, areas = body.centres.tolist(), body.normals.tolist(), body.areas.tolist()
     out = []
     for step in steps:
-        m = motion.orientations[step].as_matrix().tolist()
+        m = motion.orientations[step].tolist()
         pz = float(motion.positions[step, 2])
         vx0, vy0, vz0 = motion.velocities[step].tolist()
         wx, wy, wz = motion.angular_velocities[step].tolist()
@@ -114,7 +114,7 @@ def main():
     t = np.linspace(0.0, 1.0, k)
     positions = np.stack([0.05 * t, np.zeros(k), 0.02 - 0.12 * t], axis=-1)
     orientations = Rotation.from_euler("y", 2.0 * t[:, None])
-    motion = Motion3D(positions, orientations, [0.05, 0.0, -0.12], [0.0, 2.0, 0.0], t)
+    motion = Motion(positions, orientations, [0.05, 0.0, -0.12], [0.0, 2.0, 0.0], t)
     law = RFT3DLaw(1.0e6)
     simulate_3d(body, law, motion)  # warm-up
     start = time.perf_counter()

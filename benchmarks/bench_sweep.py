@@ -67,7 +67,13 @@ def main(argv=None):
     count = family.size if args.loop_shapes is None else min(family.size, args.loop_shapes)
     batch = family.elements(np.arange(count))
     bodies = [
-        td.geometry.Elements(batch.centres[i], batch.normals[i], batch.lengths[i], batch.width)
+        td.geometry.Elements(
+            batch.centres[i],
+            batch.normals[i],
+            batch.areas[i],
+            corners=batch.corners[i],
+            width=batch.width,
+        )
         for i in range(count)
     ]
     depths = spec.depths

@@ -106,7 +106,7 @@ def loop_forces(
     width,
     coefficients,
     *,
-    two_sided,
+    closed,
     shadowing,
     moment_origin=(0.0, 0.0),
 ):
@@ -131,10 +131,10 @@ def loop_forces(
         normal = (dz / length, -dx / length)
         speed = math.hypot(*velocity)
         dot = normal[0] * velocity[0] + normal[1] * velocity[1]
-        leading = speed > 0 if two_sided else dot > TOLERANCE * speed
+        leading = dot > TOLERANCE * speed if closed else speed > 0
         if not leading:
             continue
-        if two_sided and dot < 0:  # a thin plate's leading side is the one facing the motion
+        if not closed and dot < 0:  # a thin plate's leading side is the one facing the motion
             normal = (-normal[0], -normal[1])
         centre = ((p[0] + q[0]) / 2, (p[1] + q[1]) / 2)
         if shadowing and any(

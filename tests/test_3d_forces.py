@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import terradyn as td
-from terradyn.geometry3d import Elements3D, box, concatenate, cone, disk, extrude, sphere
-from terradyn.kinematics3d import Motion3D, translation_3d
+from terradyn.geometry import Elements, concatenate, cone, disk, extrude, solid_box, sphere
+from terradyn.kinematics import Motion, translation
 from terradyn.laws import ProjectedLaw, RFT3DLaw
 from terradyn.laws.rft3d import local_alpha
 from terradyn.simulate3d import InertiaWarning, simulate_3d
@@ -20,7 +20,7 @@ SLOW = 0.01  # m/s: Froude number far below 1.5 for these bodies
 
 
 def _down(depths, *, speed=SLOW, start=(0.0, 0.0, 0.0)):
-    return translation_3d(direction=[0, 0, -1], distances=depths, start=start, speed=speed)
+    return translation(direction=[0, 0, -1], distances=depths, start=start, speed=speed)
 
 
 @pytest.mark.parametrize(
@@ -49,7 +49,7 @@ def test_prism_in_plane_gives_the_2d_forces(profile, gamma_deg, material):
     lowest = float(profile.lowest_height())
     positions = np.stack([np.zeros(4), np.zeros(4), -depths - lowest], axis=-1)
     velocity = np.array([np.cos(gamma), 0.0, -np.sin(gamma)]) * SLOW
-    motion = Motion3D(positions, Rotation.identity(), velocity, np.zeros(3))
+    motion = Motion(positions, Rotation.identity(), velocity, np.zeros(3))
     got = simulate_3d(prism, ProjectedLaw(law), motion)
     scale = np.abs(expected.force).max()
     assert got.force[:, [0, 2]] == pytest.approx(expected.force, abs=1e-9 * scale)
@@ -67,14 +67,14 @@ def test_disk_pushed_down_hand_value():
 
 
 def test_box_walls_parallel_to_the_motion_carry_nothing():
-    body = box(length=0.04, width=0.03, height=0.02, divisions=(3, 3, 3))
+    body = solid_box(length=0.04, width=0.03, height=0.02, divisions=(3, 3, 3))
     h = simulate_3d(body, RFT3DLaw(1.0e6), _down([0.05]), return_stresses=True)
     sides = np.abs(body.normals[:, 2]) < 0.5
     assert np.all(h.stresses[0, sides] == 0.0)
     assert not h.leading[0, sides].any()
     assert h.force[0, 0] == 0.0 and h.force[0, 1] == 0.0
     # pushed along +x: only the front wall (normal +x) leads, over its submerged part
-    motion = translation_3d(direction=[1, 0, 0], distances=[0.0], start=(0, 0, -0.05), speed=SLOW)
+    motion = translation(direction=[1, 0, 0], distances=[0.0], start=(0, 0, -0.05), speed=SLOW)
     h = simulate_3d(body, RFT3DLaw(1.0e6), motion)
     front = body.normals[:, 0] > 0.999
     assert h.leading[0].tolist() == front.tolist()
@@ -88,8 +88,8 @@ def test_box_walls_parallel_to_the_motion_carry_nothing():
 
 
 def test_wall_moved_along_its_face_feels_nothing():
-    wall = Elements3D([[0.0, 0.0, -0.05]], [[0.0, 1.0, 0.0]], [1e-3])
-    motion = translation_3d(direction=[1, 0, 0], distances=[0.0], speed=SLOW)
+    wall = Elements([[0.0, 0.0, -0.05]], [[0.0, 1.0, 0.0]], [1e-3])
+    motion = translation(direction=[1, 0, 0], distances=[0.0], speed=SLOW)
     assert np.all(simulate_3d(wall, RFT3DLaw(1e6), motion).force == 0.0)
 
 
@@ -101,7 +101,7 @@ def test_rotating_body_and_motion_about_z_rotates_the_force(turn, tilt, spin):
     positions = np.array([[0.01, 0.0, -0.04], [0.012, 0.001, -0.05]])
     velocity = np.array([np.cos(tilt), 0.3, -np.sin(tilt)]) * SLOW
     omega = np.array([0.0, spin, 0.2]) * SLOW
-    motion = Motion3D(positions, Rotation.from_euler("x", 0.2), velocity, omega)
+    motion = Motion(positions, Rotation.from_euler("x", 0.2), velocity, omega)
     for law in (RFT3DLaw(1e6), ProjectedLaw(GENERIC)):
         a = simulate_3d(body, law, motion)
         b = simulate_3d(body, law, motion.rotated(rotation))
@@ -110,12 +110,12 @@ def test_rotating_body_and_motion_about_z_rotates_the_force(turn, tilt, spin):
 
 
 def test_mirror_motion_gives_mirror_force():
-    body = box(length=0.04, width=0.03, height=0.02, divisions=(2, 2, 2))
+    body = solid_box(length=0.04, width=0.03, height=0.02, divisions=(2, 2, 2))
     mirror = np.array([1.0, -1.0, 1.0])
     for law in (RFT3DLaw(1e6), ProjectedLaw(GENERIC)):
-        go = translation_3d(direction=[1, 0.4, -1], distances=[0.0], start=(0, 0, -0.03),
+        go = translation(direction=[1, 0.4, -1], distances=[0.0], start=(0, 0, -0.03),
                             speed=SLOW)  # fmt: skip
-        back = translation_3d(direction=[1, -0.4, -1], distances=[0.0], start=(0, 0, -0.03),
+        back = translation(direction=[1, -0.4, -1], distances=[0.0], start=(0, 0, -0.03),
                               speed=SLOW)  # fmt: skip
         a, b = simulate_3d(body, law, go), simulate_3d(body, law, back)
         assert b.force[0] == pytest.approx(a.force[0] * mirror, rel=1e-9)
@@ -125,7 +125,7 @@ def _loop_force(body, motion, coefficients_law):
     """Plain per-element loop through the local (r, theta, z) angles of 3D-RFT."""
     forces = []
     for step in range(motion.steps):
-        matrix = motion.orientations[step].as_matrix()
+        matrix = motion.orientations[step]
         total = np.zeros(3)
         for centre, normal, area in zip(body.centres, body.normals, body.areas, strict=True):
             offset = matrix @ centre
@@ -158,7 +158,7 @@ def test_vectorised_path_matches_a_plain_loop():
     body = sphere(radius=0.03, n_around=12, n_rings=8)
     positions = np.array([[0.0, 0.0, -0.02], [0.001, 0.0, -0.03], [0.002, 0.001, -0.04]])
     orientations = Rotation.from_euler("xyz", [[0, 0, 0], [0.1, 0.2, 0.3], [0.3, -0.2, 1.0]])
-    motion = Motion3D(positions, orientations, [0.005, 0.002, -0.01], [0.1, -0.2, 0.3])
+    motion = Motion(positions, orientations, [0.005, 0.002, -0.01], [0.1, -0.2, 0.3])
     law = RFT3DLaw(1e6)
     got = simulate_3d(body, law, motion).force
     assert got == pytest.approx(_loop_force(body, motion, law), rel=1e-10, abs=1e-9)
@@ -175,7 +175,7 @@ def test_moment_about_a_point():
 
 def test_zero_area_padding_changes_nothing():
     pad = disk(diameter=0.1, n_around=16)
-    padding = Elements3D([[0.0, 0.0, -1.0]], [[0.0, 0.0, -1.0]], [0.0])
+    padding = Elements([[0.0, 0.0, -1.0]], [[0.0, 0.0, -1.0]], [0.0])
     a = simulate_3d(pad, RFT3DLaw(1e6), _down([0.02]))
     b = simulate_3d(concatenate([pad, padding]), RFT3DLaw(1e6), _down([0.02]))
     assert np.array_equal(a.force, b.force)
@@ -183,8 +183,8 @@ def test_zero_area_padding_changes_nothing():
 
 def test_open_shell_meets_the_medium_with_either_side():
     plate = extrude(td.geometry.plate(length=0.02, width=0.03))
-    up = translation_3d(direction=[0, 0, 1], distances=[0.0], start=(0, 0, -0.05), speed=SLOW)
-    down = translation_3d(direction=[0, 0, -1], distances=[0.0], start=(0, 0, -0.05), speed=SLOW)
+    up = translation(direction=[0, 0, 1], distances=[0.0], start=(0, 0, -0.05), speed=SLOW)
+    down = translation(direction=[0, 0, -1], distances=[0.0], start=(0, 0, -0.05), speed=SLOW)
     a = simulate_3d(plate, RFT3DLaw(1e6), down).force[0]
     b = simulate_3d(plate, RFT3DLaw(1e6), up).force[0]
     assert a[2] == pytest.approx(0.875760758e6 * 6e-4 * 0.05)
@@ -238,17 +238,17 @@ def test_friendly_layer_errors():
     with pytest.raises(TypeError, match="motion"):
         simulate_3d(disk(diameter=0.1), GENERIC, [0.0])
     with pytest.raises(ValueError, match="direction"):
-        translation_3d(direction=[0, 0, 0], distances=[0.0])
+        translation(direction=[0, 0, 0], distances=[0.0])
     with pytest.raises(ValueError, match="orientations"):
-        Motion3D(np.zeros((2, 3)), Rotation.identity(3), np.zeros(3), np.zeros(3))
+        Motion(np.zeros((2, 3)), Rotation.identity(3), np.zeros(3), np.zeros(3))
 
 
 def test_permuting_elements_changes_nothing_and_stresses_sum_to_the_force():
     body = cone(radius=0.03, height=0.05, n_around=16, n_height=4)
     order = np.random.default_rng(5).permutation(body.count)
-    shuffled = Elements3D(body.centres[order], body.normals[order], body.areas[order])
+    shuffled = Elements(body.centres[order], body.normals[order], body.areas[order])
     orientation = Rotation.from_euler("y", 0.3)
-    motion = Motion3D([[0.0, 0.0, -0.03]], orientation, [0.004, 0.001, -0.01], [0.0, 0.1, 0.0])
+    motion = Motion([[0.0, 0.0, -0.03]], orientation, [0.004, 0.001, -0.01], [0.0, 0.1, 0.0])
     law = ProjectedLaw(GENERIC)
     a = simulate_3d(body, law, motion, return_stresses=True)
     b = simulate_3d(shuffled, law, motion)
@@ -265,18 +265,18 @@ def test_depth_is_that_of_the_lowest_vertex():
     # bottom centre (hand formula), for the compiled and the NumPy kernel alike
     from scipy.spatial.transform import Rotation
 
-    from terradyn.geometry3d import sphere
-    from terradyn.kinematics3d import translation_3d
+    from terradyn.geometry import sphere
+    from terradyn.kinematics import translation
 
     ball = sphere(radius=0.05, n_around=12, n_rings=7)
-    motion = translation_3d(direction=[0, 0, -1], distances=[0.0, 0.01, 0.03], speed=0.01)
+    motion = translation(direction=[0, 0, -1], distances=[0.0, 0.01, 0.03], speed=0.01)
     for law in (RFT3DLaw(1.0e6), ProjectedLaw(GENERIC)):
         h = simulate_3d(ball, law, motion)
         np.testing.assert_allclose(h.depth, [0.0, 0.01, 0.03], atol=1e-15)
     assert -float(ball.centres[:, 2].min()) < -0.001  # the centroids alone would say less
     length = 0.04
-    block = box(length=length, width=0.03, height=0.02, divisions=(2, 2, 2))
-    tilted = translation_3d(
+    block = solid_box(length=length, width=0.03, height=0.02, divisions=(2, 2, 2))
+    tilted = translation(
         direction=[0, 0, -1], distances=[0.02], speed=0.01,
         orientation=Rotation.from_euler("y", 30, degrees=True),
     )  # fmt: skip

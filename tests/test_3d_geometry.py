@@ -4,18 +4,18 @@ import numpy as np
 import pytest
 
 import terradyn as td
-from terradyn.geometry3d import (
-    Elements3D,
+from terradyn.geometry import (
+    Elements,
     MeshError,
-    box,
     box_mesh,
     check_mesh,
     cone,
-    cylinder,
     disk,
     extrude,
     from_triangles,
     revolve,
+    solid_box,
+    solid_cylinder,
     sphere,
 )
 
@@ -82,10 +82,10 @@ def test_bad_arrays_name_the_argument():
     "body",
     [
         disk(diameter=0.2),
-        cylinder(radius=0.05, height=0.1),
+        solid_cylinder(radius=0.05, height=0.1),
         sphere(radius=0.1),
         cone(radius=0.05, height=0.1),
-        box(length=0.1, width=0.2, height=0.05),
+        solid_box(length=0.1, width=0.2, height=0.05),
     ],
 )
 def test_primitives_are_closed(body):
@@ -110,7 +110,7 @@ def test_sphere_area_close_to_four_pi_r_squared():
 
 
 def test_box_area_and_divisions():
-    body = box(length=0.1, width=0.2, height=0.05, divisions=(2, 3, 1))
+    body = solid_box(length=0.1, width=0.2, height=0.05, divisions=(2, 3, 1))
     assert body.total_area == pytest.approx(2 * (0.02 + 0.005 + 0.01))
     # faces: 2*(2*3) + 2*(3*1) + 2*(2*1) quads, two triangles each
     assert body.count == 2 * (12 + 6 + 4)
@@ -158,11 +158,11 @@ def test_revolve_refuses_profile_left_of_axis():
 
 def test_elements3d_validation_names_fields():
     with pytest.raises(ValueError, match="centres"):
-        Elements3D(np.zeros((2, 2)), np.zeros((2, 2)), np.zeros(2))
+        Elements(np.zeros((2, 4)), np.zeros((2, 4)), np.zeros(2))
     with pytest.raises(ValueError, match="normals: expected unit"):
-        Elements3D(np.zeros((1, 3)), [[0.0, 0.0, 2.0]], [1.0])
+        Elements(np.zeros((1, 3)), [[0.0, 0.0, 2.0]], [1.0])
     with pytest.raises(ValueError, match="areas"):
-        Elements3D(np.zeros((1, 3)), [[0.0, 0.0, 1.0]], [-1.0])
+        Elements(np.zeros((1, 3)), [[0.0, 0.0, 1.0]], [-1.0])
 
 
 def test_mesh_file_round_trip(tmp_path):

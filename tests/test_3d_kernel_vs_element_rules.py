@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 import terradyn as td
 from terradyn.forces3d import element_stresses_3d, resultants_3d
-from terradyn.kinematics3d import Motion3D, point_velocities_3d
+from terradyn.kinematics import Motion, point_velocities
 from terradyn.laws import RFT3DLaw
 from terradyn.simulate3d import medium_parameters, simulate_3d
 
@@ -35,17 +35,17 @@ def _motion(seed, k=6):
     rotations = Rotation.from_rotvec(rng.normal(0, 0.6, (k, 3)))
     velocities = rng.normal(0, 0.3, (k, 3)) + np.array([0.0, 0.0, -0.2])
     spins = rng.normal(0, 1.5, (k, 3))
-    return Motion3D(positions, rotations, velocities, spins)
+    return Motion(positions, rotations, velocities, spins)
 
 
 @pytest.mark.parametrize("material", [MATERIAL, RFT3D_MATERIAL], ids=["treers", "rft3d"])
 @pytest.mark.parametrize(
     ("body", "inertia"),
     [
-        (td.geometry3d.cone(radius=0.03, height=0.04, n_around=12, n_height=3), True),
-        (td.geometry3d.box(length=0.04, width=0.03, height=0.02, divisions=(2, 2, 2)), False),
+        (td.geometry.cone(radius=0.03, height=0.04, n_around=12, n_height=3), True),
+        (td.geometry.solid_box(length=0.04, width=0.03, height=0.02, divisions=(2, 2, 2)), False),
         (
-            td.geometry3d.revolve(
+            td.geometry.revolve(
                 td.geometry.arc(
                     radius=0.03, start_angle=-2.8, end_angle=-0.3, width=0.01, n_elements=6
                 )
@@ -65,10 +65,10 @@ def test_kernel_equals_the_element_function_step_by_step(body, inertia, material
     assert np.count_nonzero(np.abs(history.force).max(axis=1)) >= 3  # not a vacuous check
     law, cohesion, inertial, _ = medium_parameters(material, inertia=inertia)
     for step in range(motion.steps):
-        matrix = motion.orientations[step].as_matrix()
+        matrix = motion.orientations[step]
         offsets = body.centres @ matrix.T
         normals = body.normals @ matrix.T
-        velocities = point_velocities_3d(
+        velocities = point_velocities(
             motion.velocities[step], motion.angular_velocities[step], offsets
         )
         centres = offsets + motion.positions[step]
@@ -105,7 +105,7 @@ def test_compiled_kernel_equals_the_numpy_kernel():
             return self.law.stress_per_depth(normals, directions)
 
     law = RFT3DLaw(6e5, surface_friction=0.3)
-    body = td.geometry3d.cone(radius=0.03, height=0.04, n_around=12, n_height=3)
+    body = td.geometry.cone(radius=0.03, height=0.04, n_around=12, n_height=3)
     motion = _motion(seed=3, k=40)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -126,10 +126,10 @@ def test_compiled_kernel_equals_the_numpy_kernel():
 def test_zero_area_padding_changes_nothing(law):
     # padding elements (area 0) placed where they would otherwise lead, be submerged and be
     # the lowest point: forces, moments, area and depth are those of the unpadded body
-    cone = td.geometry3d.cone(radius=0.03, height=0.04, n_around=12, n_height=3)
-    bare = td.geometry3d.Elements3D(cone.centres, cone.normals, cone.areas)  # no vertices
+    cone = td.geometry.cone(radius=0.03, height=0.04, n_around=12, n_height=3)
+    bare = td.geometry.Elements(cone.centres, cone.normals, cone.areas)  # no vertices
     pads = 5
-    padded = td.geometry3d.Elements3D(
+    padded = td.geometry.Elements(
         np.vstack([cone.centres, np.tile([0.0, 0.0, -0.2], (pads, 1))]),
         np.vstack([cone.normals, np.tile([0.0, 0.0, -1.0], (pads, 1))]),
         np.concatenate([cone.areas, np.zeros(pads)]),
@@ -146,11 +146,12 @@ def test_zero_area_padding_changes_nothing(law):
     np.testing.assert_allclose(got.depth, want.depth, rtol=0, atol=1e-15)
 
 
-def test_a_body_with_an_empty_vertex_list_uses_its_centroids():
-    cone = td.geometry3d.cone(radius=0.03, height=0.04, n_around=12, n_height=3)
-    bare = td.geometry3d.Elements3D(cone.centres, cone.normals, cone.areas)
-    empty = td.geometry3d.Elements3D(cone.centres, cone.normals, cone.areas,
-                                     vertices=np.zeros((0, 3)))  # fmt: skip
+def test_a_body_without_corners_uses_its_centroids():
+    # no corners: the lowest centroid; corners at the centroids themselves: the same depth
+    cone = td.geometry.cone(radius=0.03, height=0.04, n_around=12, n_height=3)
+    bare = td.geometry.Elements(cone.centres, cone.normals, cone.areas)
+    empty = td.geometry.Elements(cone.centres, cone.normals, cone.areas,
+                                 corners=cone.centres[:, None, :])  # fmt: skip
     motion = _motion(seed=10, k=4)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -162,7 +163,7 @@ def test_a_body_with_an_empty_vertex_list_uses_its_centroids():
 def test_an_element_on_the_spin_axis_gives_no_nan():
     # the body spins about one of its own element centres, so that element's velocity is
     # rounding noise (|v| ~ 1e-18); neither kernel may turn that into NaN
-    cone = td.geometry3d.cone(radius=0.03, height=0.04, n_around=12, n_height=3)
+    cone = td.geometry.cone(radius=0.03, height=0.04, n_around=12, n_height=3)
     rng = np.random.default_rng(21)
     k = 60
     rotations = Rotation.from_rotvec(rng.normal(0, 0.8, (k, 3)))
@@ -170,7 +171,7 @@ def test_an_element_on_the_spin_axis_gives_no_nan():
     pivot = rotations.apply(np.tile(cone.centres[5], (k, 1)))
     velocities = -np.cross(spins, pivot)
     positions = np.column_stack([np.zeros((k, 2)), np.full(k, -0.02)])
-    motion = Motion3D(positions, rotations, velocities, spins)
+    motion = Motion(positions, rotations, velocities, spins)
     for law in (RFT3DLaw(6e5), td.materials.get("poppy-cp")):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")

@@ -9,8 +9,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import terradyn as td
-from terradyn.geometry3d import extrude
-from terradyn.kinematics3d import Motion3D
+from terradyn.geometry import extrude
+from terradyn.kinematics import Motion
 from terradyn.simulate3d import simulate_3d
 
 COHESION = 150.0  # Pa
@@ -48,7 +48,13 @@ def test_sweep_kernel_matches_force_vs_depth_with_cohesion():
     direction = td.kinematics.direction_from_intrusion_angle(np.radians(45))
     curves, _ = translation_force_curves(body, LAW, direction, depths)
     for i in range(family.size):
-        single = td.geometry.Elements(body.centres[i], body.normals[i], body.lengths[i], body.width)
+        single = td.geometry.Elements(
+            body.centres[i],
+            body.normals[i],
+            body.areas[i],
+            corners=body.corners[i],
+            width=body.width,
+        )
         alone = td.force_vs_depth(single, LAW, direction=direction, depths=depths)
         np.testing.assert_allclose(curves[i], alone.force, rtol=1e-12, atol=1e-12)
 
@@ -61,6 +67,6 @@ def test_prism_in_plane_gives_the_2d_forces_with_cohesion():
     lowest = float(profile.lowest_height())
     positions = np.stack([np.zeros(2), np.zeros(2), -depths - lowest], axis=-1)
     velocity = np.array([np.cos(gamma), 0.0, -np.sin(gamma)]) * 1e-3
-    motion = Motion3D(positions, Rotation.identity(), velocity, np.zeros(3))
+    motion = Motion(positions, Rotation.identity(), velocity, np.zeros(3))
     got = simulate_3d(extrude(profile), LAW, motion)
     np.testing.assert_allclose(got.force[:, [0, 2]], expected.force, rtol=1e-9, atol=1e-9)

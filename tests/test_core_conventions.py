@@ -129,8 +129,8 @@ def test_leading_test_uses_normal_dot_velocity_with_tolerance():
     # bottom leads, top trails
     np.testing.assert_array_equal(is_leading([[0.0, -1.0], [0.0, 1.0]], v), [True, False])
     # two-sided thin elements always lead when moving, also edge-on; never when at rest
-    np.testing.assert_array_equal(is_leading([[0.0, 1.0]], (1.0, 0.0), two_sided=True), [True])
-    np.testing.assert_array_equal(is_leading([[0.0, 1.0]], (0.0, 0.0), two_sided=True), [False])
+    np.testing.assert_array_equal(is_leading([[0.0, 1.0]], (1.0, 0.0), closed=False), [True])
+    np.testing.assert_array_equal(is_leading([[0.0, 1.0]], (0.0, 0.0), closed=False), [False])
 
 
 def test_stress_direction_signs():

@@ -26,12 +26,12 @@ def _cases(seed=0, size=4000):
     return normals, velocities
 
 
-@pytest.mark.parametrize("two_sided", [False, True])
-def test_element_frame_equals_angle_map(two_sided):
+@pytest.mark.parametrize("closed", [True, False])
+def test_element_frame_equals_angle_map(closed):
     normals, velocities = _cases()
-    *cosines, sign, leading = conventions.element_frame(normals, velocities, two_sided=two_sided)
+    *cosines, sign, leading = conventions.element_frame(normals, velocities, closed=closed)
     flipped = normals
-    if two_sided:
+    if not closed:
         flipped = np.where((np.sum(normals * velocities, -1) < 0)[:, None], -normals, normals)
     beta, gamma, sign_ref = conventions.intrusion_angles(flipped, velocities)
     expected = [np.cos(2 * beta), np.sin(2 * beta), np.cos(gamma), np.sin(gamma)]
@@ -39,18 +39,18 @@ def test_element_frame_equals_angle_map(two_sided):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-12)
     np.testing.assert_array_equal(sign, sign_ref)
     np.testing.assert_array_equal(
-        leading, conventions.is_leading(normals, velocities, two_sided=two_sided)
+        leading, conventions.is_leading(normals, velocities, closed=closed)
     )
 
 
-@pytest.mark.parametrize("two_sided", [False, True])
-def test_angles_from_cosines_give_back_the_angle_map(two_sided):
+@pytest.mark.parametrize("closed", [True, False])
+def test_angles_from_cosines_give_back_the_angle_map(closed):
     # the path for laws that only take angles: element_frame -> angles == intrusion_angles
     normals, velocities = _cases(seed=1)
-    *cosines, sign, _ = conventions.element_frame(normals, velocities, two_sided=two_sided)
+    *cosines, sign, _ = conventions.element_frame(normals, velocities, closed=closed)
     beta, gamma = conventions.angles_from_cosines(*cosines)
     flipped = normals
-    if two_sided:
+    if not closed:
         flipped = np.where((np.sum(normals * velocities, -1) < 0)[:, None], -normals, normals)
     beta_ref, gamma_ref, sign_ref = conventions.intrusion_angles(flipped, velocities)
     # compare as line orientations: beta = +-pi/2 is the same vertical face
@@ -71,9 +71,9 @@ def test_law_without_fast_path_gives_the_same_stresses():
 
     law = td.materials.get("li2013-generic")
     normals, velocities = _cases(seed=3)
-    for two_sided in (False, True):
-        fast = forces.stress_per_depth(normals, velocities, law, two_sided=two_sided)
-        slow = forces.stress_per_depth(normals, velocities, AngleOnly(law), two_sided=two_sided)
+    for closed in (True, False):
+        fast = forces.stress_per_depth(normals, velocities, law, closed=closed)
+        slow = forces.stress_per_depth(normals, velocities, AngleOnly(law), closed=closed)
         np.testing.assert_allclose(fast[0], slow[0], rtol=1e-12, atol=1e-6)
         np.testing.assert_array_equal(fast[1], slow[1])
 
@@ -123,9 +123,9 @@ def test_an_element_at_rest_carries_nothing():
     law = td.materials.get("li2013-generic")
     normals = np.array([[0.0, -1.0], [0.6, -0.8]])
     for model in (law, _AngleOnly(law)):
-        for two_sided in (False, True):
+        for closed in (True, False):
             stresses, leading = forces.element_stresses(
-                normals, [0.0, 0.0], [0.1, 0.1], model, two_sided=two_sided
+                normals, [0.0, 0.0], [0.1, 0.1], model, closed=closed
             )
             np.testing.assert_array_equal(stresses, np.zeros((2, 2)))
             assert not leading.any()
@@ -159,7 +159,7 @@ def test_laws_pickle_back_read_only_and_equal():
 def test_blocks_change_nothing(monkeypatch):
     law = _AngleOnly(td.materials.get("poppy-lp"))
     normals, velocities = _cases(seed=4, size=5000)
-    whole = forces._stress_per_depth_block(normals, velocities, law, False)
+    whole = forces._stress_per_depth_block(normals, velocities, law, True)
     monkeypatch.setattr(forces, "BLOCK_SIZE", 64)
     blocked = forces.stress_per_depth(
         normals.reshape(50, 100, 2), velocities.reshape(50, 100, 2), law
@@ -172,8 +172,8 @@ def test_blocks_change_nothing(monkeypatch):
 
 
 @pytest.mark.parametrize("name", ["li2013-generic", "poppy-cp", "demo-powder"])
-@pytest.mark.parametrize("two_sided", [False, True])
-def test_compiled_stresses_equal_the_numpy_path(name, two_sided):
+@pytest.mark.parametrize("closed", [True, False])
+def test_compiled_stresses_equal_the_numpy_path(name, closed):
     # the fused compiled loop (first-order Fourier table) against the angle path of a
     # law that only knows alpha(beta, gamma): every tie case of _cases, depths of both signs,
     # an active mask, and the cohesive offset of demo-powder
@@ -187,10 +187,10 @@ def test_compiled_stresses_equal_the_numpy_path(name, two_sided):
     wrapped = _AngleOnly(law)
     wrapped.cohesive_depth = law.cohesive_depth
     fast = forces.element_stresses(
-        normals, velocities, depths, law, two_sided=two_sided, active=active
+        normals, velocities, depths, law, closed=closed, active=active
     )
     slow = forces.element_stresses(
-        normals, velocities, depths, wrapped, two_sided=two_sided, active=active
+        normals, velocities, depths, wrapped, closed=closed, active=active
     )
     np.testing.assert_allclose(fast[0], slow[0], rtol=1e-12, atol=1e-6)
     np.testing.assert_array_equal(fast[1], slow[1])

@@ -30,7 +30,7 @@ def test_polyline_elements_by_hand():
     np.testing.assert_allclose(body.centres, [[0.015, 0.0], [0.03, 0.02]], rtol=1e-15)
     np.testing.assert_allclose(body.normals, [[0.0, -1.0], [1.0, 0.0]], atol=1e-15)
     np.testing.assert_allclose(body.areas, [6e-4, 8e-4], rtol=1e-15)
-    assert body.two_sided and body.count == 2 and body.batch_shape == ()
+    assert not body.closed and body.count == 2 and body.batch_shape == ()
     start, end = body.endpoints()
     np.testing.assert_allclose(start, [[0.0, 0.0], [0.03, 0.0]], atol=1e-15)
     np.testing.assert_allclose(end, [[0.03, 0.0], [0.03, 0.04]], atol=1e-15)
@@ -55,7 +55,7 @@ def test_outline_orientation_normals_outward(clockwise):
         points = points[::-1].copy()
     body = G.outline(points, width=0.01)
     assert _flux(body) == pytest.approx(2 * 6e-4, rel=1e-12)
-    assert not body.two_sided
+    assert body.closed
     start, _ = body.endpoints()
     np.testing.assert_allclose(start[0], points[0], atol=1e-15)
     # each normal points away from the centroid (convex body)
@@ -148,7 +148,7 @@ def test_closed_spline_through_circle_points():
     angles = np.linspace(0, 2 * np.pi, 12, endpoint=False)
     points = 0.02 * np.stack([np.cos(angles), np.sin(angles)], -1)
     body = G.spline(points, width=0.01, closed=True, n_elements=48)
-    assert body.count == 48 and not body.two_sided
+    assert body.count == 48 and body.closed
     assert body.lengths.sum() == pytest.approx(2 * math.pi * 0.02, rel=1e-3)
     assert _flux(body) / 2 == pytest.approx(24 * 0.02**2 * math.sin(math.pi / 24), rel=1e-3)
     # chord midpoints of a 48-gon inscribed in the circle sit at r cos(pi / 48)
@@ -171,7 +171,7 @@ def test_pchip_spline_does_not_overshoot():
 def test_plate_primitive():
     b = math.radians(30)
     plate = G.plate(length=0.025, width=0.038, attack_angle=b, n_elements=5)
-    assert plate.count == 5 and plate.two_sided
+    assert plate.count == 5 and not plate.closed
     assert plate.areas.sum() == pytest.approx(0.025 * 0.038, rel=1e-12)
     np.testing.assert_allclose(plate.normals @ [math.cos(b), math.sin(b)], 0.0, atol=1e-15)
     assert plate.lowest_height() == pytest.approx(-0.0125 * math.sin(b), rel=1e-12)
@@ -196,7 +196,7 @@ def test_wedge_box_cylinder_arc_curved_plate():
     # arc: quarter circle in 9 chords, each 2 r sin(pi/36)
     arc = G.arc(radius=r, start_angle=0.0, end_angle=math.pi / 2, width=0.01, n_elements=9)
     np.testing.assert_allclose(arc.lengths, 2 * r * math.sin(math.pi / 36), rtol=1e-12)
-    assert arc.two_sided
+    assert not arc.closed
     # curved plate: ends one chord apart, middle bowed down by the sagitta
     curved = G.curved_plate(chord=0.04, sagitta=0.01, width=0.01, n_elements=30)
     start, end = curved.endpoints()
@@ -346,7 +346,7 @@ ERRORS = [
     (
         lambda: G.stack([G.plate(length=1, width=1), G.plate(length=1, width=2)]),
         ValueError,
-        r"bodies: all bodies of a batch need the same width and sidedness",
+        r"bodies: all bodies of a batch need the same width and closed flag",
     ),
     (
         lambda: G.plate(length=1, width=1).padded(3),
@@ -354,22 +354,22 @@ ERRORS = [
         r"count: body has 10 elements, cannot pad to 3",
     ),
     (
-        lambda: Elements(np.zeros(3), np.zeros(3), np.zeros(3), 1),
+        lambda: Elements(np.zeros(3), np.zeros(3), np.zeros(3), width=1),
         ValueError,
-        r"centres: expected shape \(..., n, 2\), got \(3,\)",
+        r"centres: expected shape \(\.\.\., n, 2\) or \(\.\.\., n, 3\), got \(3,\)",
     ),
     (
-        lambda: Elements(np.zeros((3, 2)), np.zeros((2, 2)), np.zeros(3), 1),
+        lambda: Elements(np.zeros((3, 2)), np.zeros((2, 2)), np.zeros(3), width=1),
         ValueError,
         r"normals: expected shape \(3, 2\), got \(2, 2\)",
     ),
     (
-        lambda: Elements(np.zeros((3, 2)), np.zeros((3, 2)), np.zeros(2), 1),
+        lambda: Elements(np.zeros((3, 2)), np.zeros((3, 2)), np.zeros(2), width=1),
         ValueError,
-        r"lengths: expected shape \(3,\), got \(2,\)",
+        r"areas: expected shape \(3,\), got \(2,\)",
     ),
     (
-        lambda: Elements(np.zeros((3, 2)), np.zeros((3, 2)), np.zeros(3), 0),
+        lambda: Elements(np.zeros((3, 2)), np.zeros((3, 2)), np.zeros(3), width=0),
         ValueError,
         r"width: expected a positive out-of-plane width",
     ),
@@ -461,7 +461,7 @@ FORCE_ERRORS = [
     (
         lambda: td.kinematics.Motion([0.0, 0.0], 0.0, [0.0, -1.0], 0.0),
         ValueError,
-        r"positions: expected shape \(k, 2\), got \(2,\)",
+        r"positions: expected shape \(k, 2\) or \(k, 3\) \[m\], got \(2,\)",
     ),
 ]
 

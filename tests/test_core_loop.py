@@ -104,7 +104,7 @@ def test_force_vs_depth_equals_loop(shape, law_name):
                     element_depths,
                     WIDTH,
                     coefficients,
-                    two_sided=not closed,
+                    closed=closed,
                     shadowing=shadowing,
                 )
                 forces.append(f)
@@ -152,7 +152,7 @@ def test_simulate_with_rotation_equals_loop(shape):
                 element_depths,
                 WIDTH,
                 coefficients,
-                two_sided=not closed,
+                closed=closed,
                 shadowing=shadowing,
                 moment_origin=(px, pz),
             )

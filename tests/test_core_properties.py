@@ -183,7 +183,13 @@ def test_splitting_open_profiles_changes_nothing(points, direction, extra):
 def test_permuting_elements_changes_nothing(points, direction, depths, seed):
     body = td.geometry.outline(points, width=WIDTH, n_elements=3 * len(points))
     order = np.random.default_rng(seed).permutation(body.count)
-    permuted = Elements(body.centres[order], body.normals[order], body.lengths[order], WIDTH)
+    permuted = Elements(
+        body.centres[order],
+        body.normals[order],
+        body.areas[order],
+        corners=body.corners[order],
+        width=WIDTH,
+    )
     a = td.force_vs_depth(body, LAW, direction=direction, depths=depths)
     b = td.force_vs_depth(permuted, LAW, direction=direction, depths=depths)
     _close(b.force, a.force)

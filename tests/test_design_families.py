@@ -78,7 +78,7 @@ def test_index_round_trip(family):
 def test_elements_geometry(family):
     body = family.elements(np.arange(0, 7776, 97))
     assert body.centres.shape == (81, family.element_count, 2)
-    assert body.width == pytest.approx(0.01) and not body.two_sided
+    assert body.width == pytest.approx(0.01) and body.closed
     np.testing.assert_allclose(np.hypot(*np.moveaxis(body.normals, -1, 0)), 1.0, atol=1e-14)
     # a closed polygon: sum of outward normal x length vanishes
     closure = np.sum(body.normals * body.lengths[..., None], axis=1)

@@ -42,7 +42,11 @@ def test_batched_sweep_equals_per_shape_core_calls(small_family, small_spec, sma
     for shape in range(small_family.size):
         batch = small_family.elements([shape])
         body = td.geometry.Elements(
-            batch.centres[0], batch.normals[0], batch.lengths[0], batch.width
+            batch.centres[0],
+            batch.normals[0],
+            batch.areas[0],
+            corners=batch.corners[0],
+            width=batch.width,
         )
         for gamma in small_spec.gammas:
             history = td.force_vs_depth(body, POWDER, gamma=gamma, depths=depths, shadowing=True)
@@ -268,7 +272,9 @@ def test_core_translation_forces_batch_axis_equals_single_bodies(small_family):
     direction = direction_from_intrusion_angle(np.radians(20))
     batched = translation_forces(body, POWDER, direction, depths, shadowing=True)
     for i in range(small_family.size):
-        single = td.geometry.Elements(body.centres[i], body.normals[i], body.lengths[i], 0.01)
+        single = td.geometry.Elements(
+            body.centres[i], body.normals[i], body.areas[i], corners=body.corners[i], width=0.01
+        )
         alone = td.force_vs_depth(single, POWDER, gamma=np.radians(20), depths=depths)
         np.testing.assert_allclose(batched.force[i], alone.force, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(batched.area[i], alone.area, rtol=1e-12)
@@ -302,7 +308,11 @@ def test_sweep_keeps_the_materials_cohesion(small_family, tmp_path, workers):
     for shape in (0, small_family.size - 1):
         batch = small_family.elements([shape])
         body = td.geometry.Elements(
-            batch.centres[0], batch.normals[0], batch.lengths[0], batch.width
+            batch.centres[0],
+            batch.normals[0],
+            batch.areas[0],
+            corners=batch.corners[0],
+            width=batch.width,
         )
         alone = td.force_vs_depth(body, cohesive, gamma=np.radians(45), depths=spec.depths)
         assert fz[shape] == pytest.approx(alone.force[-1, 1], rel=1e-12)

@@ -12,7 +12,7 @@ import terradyn as td
 def test_cone_knows_its_tip():
     # cone(apex="down") puts the tip at the origin (its docstring); the lowest element
     # centroid sits a third of the first band higher, so it must not be used
-    pad = td.geometry3d.cone(radius=0.1, height=0.1, n_height=2)
+    pad = td.geometry.cone(radius=0.1, height=0.1, n_height=2)
     assert pad.lowest_height() == 0.0
     assert pad.centres[:, 2].min() > 0.01
     turned = pad.transformed(
@@ -27,7 +27,7 @@ def test_cone_sinkage_does_not_depend_on_the_mesh():
     moon = td.gravity.at_gravity(td.materials.get("li2013-generic"), "moon")
     sinkage = []
     for n_height in (2, 8):
-        pad = td.geometry3d.cone(radius=0.1, height=0.1, n_height=n_height)
+        pad = td.geometry.cone(radius=0.1, height=0.1, n_height=n_height)
         leg = td.dynamics.LanderLeg(mass=20.0, footpad=pad)
         sinkage.append(td.dynamics.touchdown(leg, moon, velocity=[0, 0, -0.5]).sinkage)
     assert sinkage[0] == pytest.approx(sinkage[1], rel=0.02)
@@ -35,6 +35,6 @@ def test_cone_sinkage_does_not_depend_on_the_mesh():
 
 def test_extruded_and_revolved_profiles_keep_their_lowest_point():
     wedge = td.geometry.wedge(length=0.06, height=0.03, width=0.02, n_elements=6)
-    assert td.geometry3d.extrude(wedge).lowest_height() == pytest.approx(-0.03)
-    pad = td.geometry3d.revolve(wedge)
+    assert td.geometry.extrude(wedge).lowest_height() == pytest.approx(-0.03)
+    pad = td.geometry.revolve(wedge)
     assert pad.lowest_height() == pytest.approx(float(np.min(wedge.endpoints()[0][:, 1])))

@@ -12,7 +12,7 @@ from terradyn.simulate3d import InertiaWarning
 
 N, RADIUS = 24, 0.15
 AREA = N / 2 * RADIUS**2 * np.sin(2 * np.pi / N)  # bottom polygon of the disk pad [m^2]
-PAD = td.geometry3d.disk(diameter=2 * RADIUS, n_around=N)
+PAD = td.geometry.disk(diameter=2 * RADIUS, n_around=N)
 GENERIC = td.materials.get("li2013-generic")  # alpha_z(0, 90 deg) = 1e6 N/m^3 at 9.81
 
 

@@ -176,7 +176,7 @@ def _sign(value):
 
 
 @compiled
-def frame_2d(nx, nz, vx, vz, two_sided):
+def frame_2d(nx, nz, vx, vz, closed):
     """:func:`element_frame` of one element (compiled; the only implementation).
 
     Returns
@@ -187,7 +187,7 @@ def frame_2d(nx, nz, vx, vz, two_sided):
     dot = nx * vx + nz * vz
     speed = math.sqrt(vx * vx + vz * vz)
     lead_nx = nx  # horizontal part of the leading side's normal (n_z n_x does not change)
-    if two_sided:
+    if not closed:  # open, two-sided: the side facing the motion leads
         if dot < 0.0:
             lead_nx = -nx
         leading = speed > 0.0
@@ -213,10 +213,10 @@ def frame_2d(nx, nz, vx, vz, two_sided):
 
 
 @compiled
-def _element_frame_loop(normals, velocities, two_sided, out, leading):
+def _element_frame_loop(normals, velocities, closed, out, leading):
     for i in range(normals.shape[0]):
         c2b, s2b, cg, sg, sign, lead = frame_2d(
-            normals[i, 0], normals[i, 1], velocities[i, 0], velocities[i, 1], two_sided
+            normals[i, 0], normals[i, 1], velocities[i, 0], velocities[i, 1], closed
         )
         out[0, i], out[1, i], out[2, i], out[3, i], out[4, i] = c2b, s2b, cg, sg, sign
         leading[i] = lead
@@ -242,7 +242,7 @@ def flat_pairs(normals, velocities):
     )
 
 
-def element_frame(normals, velocities, *, two_sided=False):
+def element_frame(normals, velocities, *, closed=True):
     """Everything the 2D core needs per element, in one pass over the arrays.
 
     The rules of :func:`intrusion_angles` and :func:`is_leading`, computed from
@@ -251,7 +251,7 @@ def element_frame(normals, velocities, *, two_sided=False):
     ``sin 2beta = -2 n_z n_e`` for a unit normal (the sign of ``t`` cancels,
     which is the pi-periodicity in beta); ``cos gamma = v_e / |v|`` and
     ``sin gamma = -v_z / |v|``.  The Fourier laws need nothing else, so the
-    core never evaluates an angle.  For a two-sided element the normal of the
+    core never evaluates an angle.  For an element of an open (two-sided) body the normal of the
     side facing the motion is used, so the order of a profile's points never
     changes a force.  The arithmetic is :func:`frame_2d`, compiled
     (:mod:`terradyn.jit`); the tests hold it equal to :func:`intrusion_angles`.
@@ -260,7 +260,9 @@ def element_frame(normals, velocities, *, two_sided=False):
     ----------
     normals, velocities : array_like, shape (..., 2)
         Unit normals [-] and velocities [m/s], broadcasting.
-    two_sided : bool
+    closed : bool
+        True (default) for a closed body with outward normals; False for an
+        open, two-sided profile (every moving element leads).
 
     Returns
     -------
@@ -276,7 +278,7 @@ def element_frame(normals, velocities, *, two_sided=False):
     normals, velocities, shape = flat_pairs(normals, velocities)
     out = np.empty((5, normals.shape[0]))
     leading = np.empty(normals.shape[0], dtype=bool)
-    _element_frame_loop(normals, velocities, bool(two_sided), out, leading)
+    _element_frame_loop(normals, velocities, bool(closed), out, leading)
     # [()] turns 0-d results into NumPy scalars (as elementwise NumPy gives them)
     return (*(row.reshape(shape)[()] for row in out), leading.reshape(shape)[()])
 
@@ -288,7 +290,7 @@ def angles_from_cosines(cos_2beta, sin_2beta, cos_gamma, sin_gamma):
     return beta, np.arctan2(sin_gamma, cos_gamma)
 
 
-def is_leading(normals, velocities, *, two_sided=False):
+def is_leading(normals, velocities, *, closed=True):
     """Leading-face test with the documented parallel tolerance.
 
     Parameters
@@ -297,9 +299,9 @@ def is_leading(normals, velocities, *, two_sided=False):
         Unit normals [-].
     velocities : array_like, shape (..., 2)
         Velocities [m/s].
-    two_sided : bool, optional
-        Thin open profiles lead on whichever side faces the motion, so every
-        moving element leads.
+    closed : bool, optional
+        True (default) for a closed body; False for thin open profiles, which
+        lead on whichever side faces the motion, so every moving element leads.
 
     Returns
     -------
@@ -308,7 +310,7 @@ def is_leading(normals, velocities, *, two_sided=False):
     normals = np.asarray(normals, dtype=float)
     velocities = np.asarray(velocities, dtype=float)
     speed = np.hypot(velocities[..., 0], velocities[..., 1])
-    if two_sided:
+    if not closed:
         return speed > 0
     dot = np.sum(normals * velocities, axis=-1)
     return dot > PARALLEL_TOLERANCE * speed

@@ -29,7 +29,7 @@ BLOCK_SIZE = 1 << 14
 
 @compiled
 def _first_order_stress_loop(
-    normals, velocities, depths, active, offset, two_sided, table, out, leading
+    normals, velocities, depths, active, offset, closed, table, out, leading
 ):
     """The fused compiled path of :func:`element_stresses` for a first-order
     Fourier law (2 x 3 x 3 table: the Li 2013 and full term sets).
@@ -46,7 +46,7 @@ def _first_order_stress_loop(
     with_active = active.shape[0] > 0
     for i in range(normals.shape[0]):
         c2b, s2b, cg, sg, sign, lead = frame_2d(
-            normals[i, 0], normals[i, 1], velocities[i, 0], velocities[i, 1], two_sided
+            normals[i, 0], normals[i, 1], velocities[i, 0], velocities[i, 1], closed
         )
         alpha_x, alpha_z = first_order_alpha(c2b, s2b, cg, sg, table)
         mask = 1.0 if lead else 0.0
@@ -75,8 +75,8 @@ def _first_order_table(law):
     return inner.table
 
 
-def _stress_per_depth_block(normals, velocities, law, two_sided):
-    *cosines, sign, leading = element_frame(normals, velocities, two_sided=two_sided)
+def _stress_per_depth_block(normals, velocities, law, closed):
+    *cosines, sign, leading = element_frame(normals, velocities, closed=closed)
     if hasattr(law, "alpha_from_cosines"):
         alpha_x, alpha_z = law.alpha_from_cosines(*cosines)
     else:
@@ -86,7 +86,7 @@ def _stress_per_depth_block(normals, velocities, law, two_sided):
     return per_depth * leading[..., None], leading
 
 
-def _compiled_stresses(normals, velocities, depths, active, law, table, two_sided):
+def _compiled_stresses(normals, velocities, depths, active, law, table, closed):
     """Broadcast, flatten and run :func:`_first_order_stress_loop`."""
     normals = normals_in = np.asarray(normals, dtype=float)
     velocities = velocities_in = np.asarray(velocities, dtype=float)
@@ -104,13 +104,13 @@ def _compiled_stresses(normals, velocities, depths, active, law, table, two_side
     leading = np.empty(normals.shape[0], dtype=bool)
     offset = cohesive_depth(law)
     _first_order_stress_loop(
-        normals, velocities, depths, active, offset, bool(two_sided), table, out, leading
+        normals, velocities, depths, active, offset, bool(closed), table, out, leading
     )
     if out.size == 0 and int(np.prod(motion_shape)) > 0:
         # an empty axis from depths or masks alone: no element was evaluated, but the
         # leading set of the (non-empty) motion is still defined
         leading = element_frame(*np.broadcast_arrays(normals_in, velocities_in),
-                                two_sided=two_sided)[-1]  # fmt: skip
+                                closed=closed)[-1]  # fmt: skip
         return out.reshape((*shape, 2)), leading
     return out.reshape((*shape, 2)), _motion_part(leading.reshape(shape), motion_shape)
 
@@ -126,7 +126,7 @@ def _motion_part(leading, motion_shape):
     return part[()] if motion_shape == () else part
 
 
-def stress_per_depth(normals, velocities, law, *, two_sided=False):
+def stress_per_depth(normals, velocities, law, *, closed=True):
     """Stress per unit depth of each element and whether it leads.
 
     A first-order Fourier law (the Li 2013 and full term sets, alone or in a
@@ -148,8 +148,9 @@ def stress_per_depth(normals, velocities, law, *, two_sided=False):
         ``alpha(beta, gamma) -> (alpha_x, alpha_z)`` [N/m^3]; if it also has
         ``alpha_from_cosines`` (as :class:`~terradyn.laws.FourierLaw` does),
         that is used and no angle is ever evaluated.
-    two_sided : bool
-        Thin open profiles: every moving element leads.
+    closed : bool
+        True (default) for a closed body; False for thin open profiles, on
+        which every moving element leads.
 
     Returns
     -------
@@ -159,14 +160,14 @@ def stress_per_depth(normals, velocities, law, *, two_sided=False):
     """
     table = _first_order_table(law)
     if table is not None:
-        return _compiled_stresses(normals, velocities, None, None, law, table, two_sided)
+        return _compiled_stresses(normals, velocities, None, None, law, table, closed)
     normals, velocities = np.broadcast_arrays(
         np.asarray(normals, dtype=float), np.asarray(velocities, dtype=float)
     )
     shape = normals.shape[:-1]
     size = int(np.prod(shape))
     if size <= 2 * BLOCK_SIZE:
-        return _stress_per_depth_block(normals, velocities, law, two_sided)
+        return _stress_per_depth_block(normals, velocities, law, closed)
     flat_normals = normals.reshape(size, 2)
     flat_velocities = velocities.reshape(size, 2)
     per_depth = np.empty((size, 2))
@@ -175,12 +176,12 @@ def stress_per_depth(normals, velocities, law, *, two_sided=False):
     for start in range(0, size, BLOCK_SIZE):
         block = slice(start, min(size, start + BLOCK_SIZE))
         per_depth[block], leading[block] = _stress_per_depth_block(
-            flat_normals[block], flat_velocities[block], law, two_sided
+            flat_normals[block], flat_velocities[block], law, closed
         )
     return per_depth.reshape((*shape, 2)), leading.reshape(shape)
 
 
-def element_stresses(normals, velocities, depths, law, *, two_sided=False, active=None):
+def element_stresses(normals, velocities, depths, law, *, closed=True, active=None):
     """Stress on each element: ``alpha(beta, gamma) * (depth + c)`` on leading,
     submerged (and, if given, active) elements, zero elsewhere; ``c`` is the
     material's :attr:`~terradyn.Material.cohesive_depth` (0 unless it has a
@@ -196,7 +197,7 @@ def element_stresses(normals, velocities, depths, law, *, two_sided=False, activ
         Depth of each element centre below the free surface, >= 0 [m].
     law : stress law
         ``alpha(beta, gamma) -> (alpha_x, alpha_z)`` [N/m^3].
-    two_sided : bool
+    closed : bool
         See :func:`stress_per_depth`.
     active : numpy.ndarray of bool, shape (..., n), optional
         Extra mask, e.g. not screened by shadowing.
@@ -219,8 +220,8 @@ def element_stresses(normals, velocities, depths, law, *, two_sided=False, activ
     """
     table = _first_order_table(law)
     if table is not None:
-        return _compiled_stresses(normals, velocities, depths, active, law, table, two_sided)
-    per_depth, leading = stress_per_depth(normals, velocities, law, two_sided=two_sided)
+        return _compiled_stresses(normals, velocities, depths, active, law, table, closed)
+    per_depth, leading = stress_per_depth(normals, velocities, law, closed=closed)
     depths = np.asarray(depths, dtype=float)
     weight = (depths + cohesive_depth(law)) * (depths > 0)  # NaN * False is NaN: NaN stays NaN
     if active is not None:

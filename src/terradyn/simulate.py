@@ -79,6 +79,9 @@ def _direction(gamma, direction):
         raise ValueError("give exactly one of gamma (intrusion angle [rad]) and direction (dx, dz)")
     if gamma is not None:
         return direction_from_intrusion_angle(gamma)
+    if np.shape(direction) != (2,):  # a 2D motion
+        shown = np.asarray(direction, dtype=float).tolist()
+        raise ValueError(f"direction: expected a non-zero finite (dx, dz), got {shown}")
     return unit_direction(direction)
 
 
@@ -109,7 +112,7 @@ def translation_forces(
     direction = np.asarray(direction, dtype=float)
     depths = np.asarray(depths, dtype=float)
     velocities = np.broadcast_to(direction, body.centres.shape)
-    per_depth, leading = stress_per_depth(body.normals, velocities, law, two_sided=body.two_sided)
+    per_depth, leading = stress_per_depth(body.normals, velocities, law, closed=body.closed)
     shaded = (
         screened(body.centres, body.normals, body.lengths, velocities) & leading
         if shadowing
@@ -251,14 +254,14 @@ def simulate(body, law, motion, *, shadowing=True, surface_height=0.0, return_st
     velocities = point_velocities(motion.velocities, motion.angular_velocities, offsets)
     depths = surface_height - centres[..., 1]
     lengths = np.broadcast_to(body.lengths, depths.shape)
-    leading = stress_per_depth(normals, velocities, law, two_sided=body.two_sided)[1]
+    leading = stress_per_depth(normals, velocities, law, closed=body.closed)[1]
     shaded = (
         screened(centres, normals, lengths, velocities) & leading
         if shadowing
         else np.zeros_like(leading)
     )
     stresses, _ = element_stresses(
-        normals, velocities, depths, law, two_sided=body.two_sided, active=~shaded
+        normals, velocities, depths, law, closed=body.closed, active=~shaded
     )
     force, moment = resultants(stresses, body.areas, offsets)
     half = body.lengths[:, None] / 2 * np.abs(normals[..., ::-1])  # |tangent| components

@@ -13,7 +13,7 @@ step by step.  Time integrators
 A quasi-static run (``inertia=False``) at a Froude number ``Fr = v^2 / (g
 L)`` above :data:`INERTIAL_FROUDE` (about 1.5: above it inertial drag
 dominates impacts, Sunday et al. 2022) issues an :class:`InertiaWarning`
-naming the number; ``L`` is the body's size (:meth:`Elements3D.size`).
+naming the number; ``L`` is the body's size (:meth:`Elements.size`).
 """
 
 from __future__ import annotations
@@ -26,9 +26,9 @@ import numpy as np
 
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.forces3d import vertical_scale
-from terradyn.geometry3d.elements import Elements3D
+from terradyn.geometry.elements import Elements
 from terradyn.jit import compiled
-from terradyn.kinematics3d import Motion3D
+from terradyn.kinematics import Motion
 from terradyn.laws.projection import as_law3d
 from terradyn.laws.rft3d import RFT3DLaw, rft3d_stress
 from terradyn.material import EARTH_GRAVITY
@@ -61,7 +61,7 @@ class ForceHistory3D:
     ----------
     depth : numpy.ndarray, shape (k,)
         Depth of the body's lowest point below the surface [m]: its lowest
-        vertex when the body carries its vertices (meshes, primitives), else
+        corner when the body carries its corners (meshes, primitives), else
         its lowest element centroid
         (negative above it).
     force : numpy.ndarray, shape (k, 3)
@@ -380,13 +380,14 @@ def simulate_3d(
 
     Parameters
     ----------
-    body : Elements3D
-        A single body in its own frame.
+    body : Elements
+        A single 3D body in its own frame.
     law : Material, 3D law or 2D law
         A 2D law is used through the Treers et al. (2021) projection
         (:func:`terradyn.laws.as_law3d`).  A :class:`~terradyn.Material`
         also supplies cohesion, density and inertia coefficient.
-    motion : Motion3D
+    motion : Motion
+        A 3D motion.
     surface_height : float
         Height of the free surface [m].
     inertia : bool
@@ -411,20 +412,19 @@ def simulate_3d(
     --------
     >>> import numpy as np, terradyn as td
     >>> from terradyn.laws import RFT3DLaw
-    >>> pad = td.geometry3d.disk(diameter=0.1, n_around=32)
-    >>> motion = td.kinematics3d.translation_3d(direction=[0, 0, -1], distances=[0.05],
-    ...                                         speed=0.01)
+    >>> pad = td.geometry.disk(diameter=0.1, n_around=32)
+    >>> motion = td.kinematics.translation(direction=[0, 0, -1], distances=[0.05], speed=0.01)
     >>> h = td.simulate3d.simulate_3d(pad, RFT3DLaw(1e6), motion)
     >>> area = 16 * np.sin(2 * np.pi / 32) * 0.05**2         # bottom polygon [m^2]
     >>> round(float(h.force[0, 2] / (0.875760758e6 * area * 0.05)), 9)
     1.0
     """
-    if not isinstance(body, Elements3D):
-        raise TypeError(f"body: expected terradyn.geometry3d.Elements3D, got {type(body).__name__}")
+    if not isinstance(body, Elements) or body.dimension != 3:
+        raise TypeError(f"body: expected 3D terradyn.geometry.Elements, got {_kind(body)}")
     if body.batch_shape != ():
         raise ValueError(f"body: expected a single body, got a batch of shape {body.batch_shape}")
-    if not isinstance(motion, Motion3D):
-        raise TypeError(f"motion: expected terradyn.kinematics3d.Motion3D, got {type(motion)}")
+    if not isinstance(motion, Motion) or motion.dimension != 3:
+        raise TypeError(f"motion: expected a 3D terradyn.kinematics.Motion, got {_kind(motion)}")
     law3d, cohesion, inertial, gravity = medium_parameters(law, inertia=inertia)
     if not inertia:
         reach = np.linalg.norm(body.centres, axis=-1).max()
@@ -438,7 +438,7 @@ def simulate_3d(
     area, lowest = np.empty(k), np.empty(k)
     leading = np.empty((k, n), dtype=bool)
     stresses_out = np.zeros((k, n, 3)) if return_stresses else None
-    matrices = motion.orientations.as_matrix()  # (k, 3, 3)
+    matrices = motion.orientations  # (k, 3, 3)
     if isinstance(law3d, RFT3DLaw):  # one compiled pass over steps and elements
         extra_depth = cohesion / vertical_scale(law3d) if cohesion else 0.0
         friction = -1.0 if law3d.surface_friction is None else law3d.surface_friction
@@ -478,14 +478,24 @@ def simulate_3d(
     return ForceHistory3D(surface_height - lowest, force, moment, area, leading, stresses_out)
 
 
+def _kind(value):
+    if isinstance(value, (Elements, Motion)):
+        return f"{value.dimension}D {type(value).__name__}"
+    return type(value).__name__
+
+
 def _lowest_points(body, motion, matrices, centroid_lowest):
-    """Height of the body's lowest vertex per step [m] (the lowest centroid,
-    ``centroid_lowest``, when the body carries no vertices); in chunks of steps
+    """Height of the body's lowest corner per step [m] (the lowest centroid,
+    ``centroid_lowest``, when the body carries no corners); in chunks of steps
     so that memory stays bounded."""
-    if body.vertices is None or len(body.vertices) == 0:
+    if body.corners is None:
         return centroid_lowest
-    vertices_t = np.ascontiguousarray(body.vertices.T)  # (3, m)
-    rows = max(1, CHUNK_ELEMENTS // max(1, len(body.vertices)))
+    # the distinct corner points of the non-padding elements
+    points = np.unique(body.corners[body.areas > 0].reshape(-1, 3), axis=0)
+    if len(points) == 0:
+        return centroid_lowest
+    vertices_t = np.ascontiguousarray(points.T)  # (3, m)
+    rows = max(1, CHUNK_ELEMENTS // max(1, len(points)))
     lowest = np.empty(len(matrices))
     for first in range(0, len(matrices), rows):
         part = slice(first, first + rows)

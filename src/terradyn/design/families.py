@@ -41,7 +41,7 @@ from scipy.interpolate import PchipInterpolator
 
 from terradyn.checks import positive
 from terradyn.conventions import CM
-from terradyn.geometry.elements import Elements
+from terradyn.geometry.elements import Elements, segment_corners
 
 __all__ = ["FootpadFamily", "default_family", "enclosed_area"]
 
@@ -386,7 +386,14 @@ class FootpadFamily:
         lengths = np.hypot(delta[..., 0], delta[..., 1])
         tangents = delta / lengths[..., None]
         normals = np.stack([tangents[..., 1], -tangents[..., 0]], axis=-1)
-        return Elements((vertices + following) / 2, normals, lengths, self.width, False)
+        centres = (vertices + following) / 2
+        return Elements(
+            centres,
+            normals,
+            lengths * self.width,
+            corners=segment_corners(centres, normals, lengths),
+            width=self.width,
+        )
 
     def elements(self, indices):
         """Batched elements of members, ``(B, element_count, 2)``.

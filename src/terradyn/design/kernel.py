@@ -54,7 +54,7 @@ __all__ = [
 ]
 
 
-def screened_translation(centres, normals, lengths, direction, leading, *, two_sided=False):
+def screened_translation(centres, normals, lengths, direction, leading, *, closed=True):
     """Leading elements screened by another part of their body, for a
     translation along one ``direction`` (parallel rays).
 
@@ -70,9 +70,9 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
         Unit direction of motion.
     leading : numpy.ndarray of bool, shape (B, n)
         Elements that lead; only these cast rays.
-    two_sided : bool
-        Thin open profiles; for closed bodies (False) only elements that do
-        not lead are tested as obstacles (see the module docstring).
+    closed : bool
+        False for thin open profiles; for closed bodies (True) only elements
+        that do not lead are tested as obstacles (see the module docstring).
 
     Returns
     -------
@@ -97,7 +97,7 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
     # or a vertex of one, comes after or with such an entry); two-sided bodies:
     # every element can stop a ray
     o_row, o_col = np.nonzero(leading & valid)  # rays, row-major
-    t_row, t_col = np.nonzero(valid if two_sided else valid & ~leading)  # obstacles
+    t_row, t_col = np.nonzero(valid & ~leading if closed else valid)  # obstacles
     if o_row.size == 0 or t_row.size == 0:
         return out
     centre_o = centres[o_row, o_col]
@@ -135,7 +135,7 @@ def screened_translation(centres, normals, lengths, direction, leading, *, two_s
     s = (w_o[ray] - w_s[obstacle]) * inv[obstacle]
     hit = (s >= -eps_s) & (s <= 1 + eps_s)
     hit &= (u_s[obstacle] + s * u_e[obstacle]) > threshold[ray]
-    if two_sided:
+    if not closed:
         hit &= o_col[ray] != t_col[obstacle]
     found = ray[hit]
     out[o_row[found], o_col[found]] = True
@@ -171,12 +171,12 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True, su
     direction = np.asarray(direction, dtype=float)
     depths = np.asarray(depths, dtype=float)
     per_depth, leading = translation_stress_per_depth(
-        body.normals, direction, law, two_sided=body.two_sided
+        body.normals, direction, law, closed=body.closed
     )
     active = body.areas
     if shadowing:
         shaded = screened_translation(
-            body.centres, body.normals, body.lengths, direction, leading, two_sided=body.two_sided
+            body.centres, body.normals, body.lengths, direction, leading, closed=body.closed
         )
         active = active * ~shaded
     weights = per_depth * active[..., None]  # (B, n, 2)
@@ -185,7 +185,7 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True, su
     return submersion.force(weights, offset=cohesive_depth(law)), submersion.heights
 
 
-def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
+def translation_stress_per_depth(normals, direction, law, *, closed=True):
     """:func:`terradyn.forces.stress_per_depth` for one direction of motion.
 
     The core's trig-free path already evaluates a Fourier law with a few
@@ -199,7 +199,7 @@ def translation_stress_per_depth(normals, direction, law, *, two_sided=False):
     """
     normals = np.asarray(normals, dtype=float)
     velocities = np.broadcast_to(np.asarray(direction, dtype=float), normals.shape)
-    return stress_per_depth(normals, velocities, law, two_sided=two_sided)
+    return stress_per_depth(normals, velocities, law, closed=closed)
 
 
 @compiled

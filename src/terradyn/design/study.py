@@ -222,7 +222,13 @@ def run_study(
     depths = spec.depths
     for index, label in zip(samples, labels, strict=True):
         batch = family.elements([index])
-        body = Elements(batch.centres[0], batch.normals[0], batch.lengths[0], batch.width)
+        body = Elements(
+            batch.centres[0],
+            batch.normals[0],
+            batch.areas[0],
+            corners=batch.corners[0],
+            width=batch.width,
+        )
         history = force_vs_depth(body, main_material, gamma=curve_gamma, depths=depths)
         curves[label] = (depths, history.force[:, 0], history.force[:, 1])
     paths = {}

@@ -3,7 +3,7 @@
 Model
 -----
 The leg carries its share ``m`` of the lander's mass on a rigid footpad (any
-:class:`~terradyn.geometry3d.Elements3D`) that keeps its orientation.  At
+3D :class:`~terradyn.geometry.Elements`) that keeps its orientation.  At
 ``t = 0`` the pad's lowest point touches the free surface and the leg moves
 at ``velocity``.  Newton's law ``m a = F(x, v) - m g z`` with the RFT force
 ``F`` of :func:`terradyn.forces3d.element_stresses_3d` (quasi-static, plus
@@ -47,7 +47,7 @@ from scipy.integrate import solve_ivp
 from terradyn.checks import positive
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.forces3d import element_stresses_3d
-from terradyn.geometry3d.elements import Elements3D
+from terradyn.geometry.elements import Elements
 from terradyn.gravity import at_gravity, surface_gravity
 from terradyn.material import Material
 from terradyn.simulate3d import _warn_froude, froude_number, medium_parameters
@@ -65,7 +65,7 @@ class LanderLeg:
     ----------
     mass : float
         The leg's share of the lander's mass [kg].
-    footpad : Elements3D
+    footpad : Elements
         The pad in its own frame (a single body).
     crush_force : float or None
         Force at which the crushable stroke yields [N]; None for a rigid leg.
@@ -74,15 +74,15 @@ class LanderLeg:
     """
 
     mass: float
-    footpad: Elements3D
+    footpad: Elements
     crush_force: float | None = None
     stroke: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "mass", positive(self.mass, "mass", unit="kg"))
-        if not isinstance(self.footpad, Elements3D):
+        if not isinstance(self.footpad, Elements) or self.footpad.dimension != 3:
             raise TypeError(
-                f"footpad: expected terradyn.geometry3d.Elements3D, got {type(self.footpad)}"
+                f"footpad: expected 3D terradyn.geometry.Elements, got {type(self.footpad)}"
             )
         if self.footpad.batch_shape != ():
             raise ValueError(f"footpad: expected a single body, got {self.footpad.batch_shape}")
@@ -306,7 +306,7 @@ def touchdown(
     A 0.3 m disk carrying 100 kg lands at 0.5 m/s on the Moon (generic law):
 
     >>> import terradyn as td
-    >>> leg = td.dynamics.LanderLeg(mass=100.0, footpad=td.geometry3d.disk(diameter=0.3))
+    >>> leg = td.dynamics.LanderLeg(mass=100.0, footpad=td.geometry.disk(diameter=0.3))
     >>> result = td.dynamics.touchdown(leg, td.materials.get("li2013-generic"),
     ...                                velocity=[0, 0, -0.5], gravity="moon")
     >>> round(result.sinkage * 100, 2)   # [cm]; z* = [m g + sqrt((m g)^2 + k m v0^2)] / k

@@ -1,6 +1,16 @@
-"""Bodies as plate elements: profiles, splines and primitives (2D)."""
+"""Bodies as flat surface elements, 2D and 3D: profiles, splines and sections
+in the x-z plane; triangle meshes, solids, extrusions and revolutions in 3D.
+All builders return :class:`Elements`."""
 
-from terradyn.geometry.elements import Elements, stack, tangents_of
+from terradyn.geometry.elements import (
+    Elements,
+    concatenate,
+    segment_corners,
+    stack,
+    tangents_of,
+)
+from terradyn.geometry.extrusion import extrude
+from terradyn.geometry.mesh import MeshError, MeshReport, check_mesh, from_triangles, from_trimesh
 from terradyn.geometry.primitives import arc, box, curved_plate, cylinder, plate, wedge
 from terradyn.geometry.profiles import (
     outline,
@@ -10,18 +20,44 @@ from terradyn.geometry.profiles import (
     spline,
     validate_points,
 )
+from terradyn.geometry.revolution import revolve
+from terradyn.geometry.solids import (
+    box_mesh,
+    cone,
+    disk,
+    revolution_mesh,
+    solid_box,
+    solid_cylinder,
+    sphere,
+)
 
 __all__ = [
     "Elements",
+    "MeshError",
+    "MeshReport",
     "arc",
     "box",
+    "box_mesh",
+    "check_mesh",
+    "concatenate",
+    "cone",
     "curved_plate",
     "cylinder",
+    "disk",
+    "extrude",
+    "from_triangles",
+    "from_trimesh",
     "outline",
     "plate",
     "polyline",
     "resample_points",
+    "revolution_mesh",
+    "revolve",
+    "segment_corners",
     "signed_area",
+    "solid_box",
+    "solid_cylinder",
+    "sphere",
     "spline",
     "stack",
     "tangents_of",

@@ -11,9 +11,8 @@ and only matter for drawing.
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import CubicSpline, PchipInterpolator
 
-from terradyn.geometry.elements import Elements
+from terradyn.geometry.elements import Elements, segment_corners
 
 __all__ = [
     "outline",
@@ -103,14 +102,22 @@ def _crossing_pairs(points, *, closed):
     return list(zip(i[hit].tolist(), j[hit].tolist(), strict=False))
 
 
-def _elements_from_vertices(vertices, *, closed, width, two_sided):
+def _elements_from_vertices(vertices, *, closed, width):
     following = np.roll(vertices, -1, axis=0) if closed else vertices[1:]
     start = vertices[: len(following)]
     delta = following - start
     lengths = np.hypot(delta[:, 0], delta[:, 1])
     tangents = delta / lengths[:, None]
     normals = np.stack([tangents[:, 1], -tangents[:, 0]], axis=-1)
-    return Elements((start + following) / 2, normals, lengths, width, two_sided)
+    centres = (start + following) / 2
+    return Elements(
+        centres,
+        normals,
+        lengths * width,
+        closed=closed,
+        corners=segment_corners(centres, normals, lengths),
+        width=width,
+    )
 
 
 def resample_points(points, count, *, closed):
@@ -190,7 +197,7 @@ def polyline(points, *, width, n_elements=None):
     vertices = validate_points(points, closed=False)
     if n_elements is not None:
         vertices = resample_points(vertices, n_elements, closed=False)
-    return _elements_from_vertices(vertices, closed=False, width=width, two_sided=True)
+    return _elements_from_vertices(vertices, closed=False, width=width)
 
 
 def outline(points, *, width, n_elements=None):
@@ -238,7 +245,7 @@ def outline(points, *, width, n_elements=None):
         vertices = np.roll(vertices[::-1], 1, axis=0)
     if n_elements is not None:
         vertices = resample_points(vertices, n_elements, closed=True)
-    return _elements_from_vertices(vertices, closed=True, width=width, two_sided=False)
+    return _elements_from_vertices(vertices, closed=True, width=width)
 
 
 def spline(control_points, *, width, closed=False, n_elements=64, method="cubic"):
@@ -262,6 +269,8 @@ def spline(control_points, *, width, closed=False, n_elements=64, method="cubic"
     -------
     Elements
     """
+    from scipy.interpolate import CubicSpline, PchipInterpolator  # on first use only
+
     methods = ("cubic", "pchip")
     if method not in methods:
         raise ValueError(f"method: expected one of {list(methods)}, got {method!r}")

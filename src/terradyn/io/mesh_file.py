@@ -4,7 +4,7 @@ trimesh is an optional dependency (``pip install terradyn[mesh]``); it is
 imported only when a file is read.  Vertices shared by faces are merged (an
 STL file stores each face's corners separately) but nothing else is
 "repaired": degenerate faces, holes and flipped faces are reported by
-:func:`terradyn.geometry3d.from_triangles`, naming the faces.
+:func:`terradyn.geometry.from_triangles`, naming the faces.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from terradyn.geometry3d.mesh import from_triangles
+from terradyn.geometry.mesh import from_triangles
 
 __all__ = ["LENGTH_UNITS", "read_mesh", "read_mesh_arrays"]
 
@@ -62,7 +62,7 @@ def read_mesh_arrays(path, *, length_unit="m"):
 
 
 def read_mesh(path, *, closed=True, length_unit="m"):
-    """Elements of a mesh file; see :func:`terradyn.geometry3d.from_triangles`.
+    """Elements of a mesh file; see :func:`terradyn.geometry.from_triangles`.
 
     Parameters
     ----------
@@ -74,7 +74,8 @@ def read_mesh(path, *, closed=True, length_unit="m"):
 
     Returns
     -------
-    Elements3D
+    Elements
+        3D, with each face's corners.
     """
     vertices, faces = read_mesh_arrays(path, length_unit=length_unit)
     return from_triangles(vertices, faces, closed=closed)

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from terradyn import geometry, geometry3d, materials
+from terradyn import geometry, materials
 from terradyn.cli.main import CommandError
 from terradyn.conventions import CM
 from terradyn.dynamics import LanderLeg, touchdown
@@ -157,9 +157,9 @@ def _profile_pad(path, args):
     points = read_profile_points(path)
     if args.profile_mode == "revolve":
         outline = geometry.outline(points, width=1.0, n_elements=96)
-        return geometry3d.revolve(outline, n_around=48)
+        return geometry.revolve(outline, n_around=48)
     (width,) = _need(args, "extrude_width_cm")
-    return geometry3d.extrude(geometry.outline(points, width=width, n_elements=96), n_width=4)
+    return geometry.extrude(geometry.outline(points, width=width, n_elements=96), n_width=4)
 
 
 def _pad(args):
@@ -170,18 +170,18 @@ def _pad(args):
             raise CommandError(
                 f"--thickness-cm: expected a positive number, got {args.thickness_cm}"
             )
-        return geometry3d.disk(
+        return geometry.disk(
             diameter=diameter, thickness=thickness
         ), f"disk {args.diameter_cm:g} cm"
     if args.pad == "sphere":
         (diameter,) = _need(args, "diameter_cm")
-        return geometry3d.sphere(radius=diameter / 2), f"sphere {args.diameter_cm:g} cm"
+        return geometry.sphere(radius=diameter / 2), f"sphere {args.diameter_cm:g} cm"
     if args.pad == "cone":
         diameter, height = _need(args, "diameter_cm", "height_cm")
-        return geometry3d.cone(radius=diameter / 2, height=height), f"cone {args.diameter_cm:g} cm"
+        return geometry.cone(radius=diameter / 2, height=height), f"cone {args.diameter_cm:g} cm"
     if args.pad == "box":
         length, width, height = _need(args, "length_cm", "width_cm", "height_cm")
-        return geometry3d.box(length=length, width=width, height=height), "box"
+        return geometry.solid_box(length=length, width=width, height=height), "box"
     if args.pad == "mesh":
         if args.mesh is None:
             raise CommandError("--mesh: required for --pad mesh")
@@ -318,7 +318,7 @@ def _run_compare(args):
             raise CommandError(f"--diameters-cm: expected positive diameters, got {diameter}")
         pads.append(
             (
-                geometry3d.disk(diameter=diameter * CM, thickness=args.thickness_cm * CM),
+                geometry.disk(diameter=diameter * CM, thickness=args.thickness_cm * CM),
                 f"disk {diameter:g} cm",
             )
         )

@@ -1,4 +1,4 @@
-"""Triangle meshes -> :class:`Elements3D`, with the checks a body needs.
+"""Triangle meshes -> 3D :class:`~terradyn.geometry.Elements`, with the checks a body needs.
 
 A triangle ``(a, b, c)`` is wound counter-clockwise seen from outside, so its
 outward normal is ``(b - a) x (c - a) / |...|`` (see ``DESIGN.md``).  The
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from terradyn.geometry3d.elements import Elements3D
+from terradyn.geometry.elements import Elements
 
 __all__ = ["MeshError", "MeshReport", "check_mesh", "from_triangles", "from_trimesh"]
 
@@ -168,8 +168,9 @@ def from_triangles(vertices, faces, *, closed=True):
 
     Returns
     -------
-    Elements3D
-        Centres at the face centroids, unit normals, face areas.
+    Elements
+        Centres at the face centroids, unit normals, face areas, and each
+        face's three corners (``corners`` of shape (f, 3, 3)).
 
     Raises
     ------
@@ -222,8 +223,13 @@ def from_triangles(vertices, faces, *, closed=True):
             )
     a, b, c, cross = _face_vectors(vertices, faces)
     doubled = np.linalg.norm(cross, axis=1)
-    corners = np.asarray(vertices, dtype=float)[np.unique(np.asarray(faces))]
-    return Elements3D((a + b + c) / 3.0, cross / doubled[:, None], doubled / 2.0, closed, corners)
+    return Elements(
+        (a + b + c) / 3.0,
+        cross / doubled[:, None],
+        doubled / 2.0,
+        closed=closed,
+        corners=np.stack([a, b, c], axis=1),
+    )
 
 
 def from_trimesh(mesh, *, closed=True):

@@ -1,9 +1,10 @@
-"""Named 3D intruders as closed triangle meshes: disk footpad, cylinder,
-sphere, cone, box.
+"""Named 3D intruders as closed triangle meshes: disk footpad, solid
+cylinder, sphere, cone, solid box (the 2D sections ``box`` and ``cylinder``
+are in :mod:`terradyn.geometry.primitives`).
 
 Every primitive sits on the z axis with its lowest vertex at ``z = 0``, so a
 footpad resting on the free surface needs no offset.  Meshes are built here
-(no trimesh needed) and pass through :func:`~terradyn.geometry3d.from_triangles`,
+(no trimesh needed) and pass through :func:`~terradyn.geometry.from_triangles`,
 so they are checked like any file mesh.
 """
 
@@ -12,15 +13,15 @@ from __future__ import annotations
 import numpy as np
 
 from terradyn.checks import positive
-from terradyn.geometry3d.mesh import from_triangles
+from terradyn.geometry.mesh import from_triangles
 
 __all__ = [
-    "box",
     "box_mesh",
     "cone",
-    "cylinder",
     "disk",
     "revolution_mesh",
+    "solid_box",
+    "solid_cylinder",
     "sphere",
 ]
 
@@ -94,7 +95,7 @@ def _profile(*pieces):
     return points[:, 0], points[:, 1]
 
 
-def cylinder(*, radius, height, n_around=48, n_radial=4, n_height=4):
+def solid_cylinder(*, radius, height, n_around=48, n_radial=4, n_height=4):
     """A closed circular cylinder standing on ``z = 0``.
 
     Parameters
@@ -110,7 +111,7 @@ def cylinder(*, radius, height, n_around=48, n_radial=4, n_height=4):
 
     Returns
     -------
-    Elements3D
+    Elements
     """
     radius, height = positive(radius, "radius", unit="m"), positive(height, "height", unit="m")
     n_radial = _count(n_radial, "n_radial", 1)
@@ -134,7 +135,7 @@ def disk(*, diameter, thickness=0.01, n_around=48, n_radial=4):
     0.031365
     """
     diameter = positive(diameter, "diameter", unit="m")
-    return cylinder(
+    return solid_cylinder(
         radius=diameter / 2, height=thickness, n_around=n_around, n_radial=n_radial, n_height=1
     )
 
@@ -145,7 +146,7 @@ def cone(*, radius, height, n_around=48, n_height=8, apex="down"):
 
     Returns
     -------
-    Elements3D
+    Elements
     """
     radius, height = positive(radius, "radius", unit="m"), positive(height, "height", unit="m")
     n_height = _count(n_height, "n_height", 1)
@@ -169,7 +170,7 @@ def sphere(*, radius, n_around=48, n_rings=24):
 
     Returns
     -------
-    Elements3D
+    Elements
     """
     radius = positive(radius, "radius", unit="m")
     n_rings = _count(n_rings, "n_rings", 2)
@@ -230,12 +231,12 @@ def box_mesh(*, length, width, height, divisions=(4, 4, 4)):
     return _merge(np.vstack(vertices), np.vstack(faces), float(size.max()))
 
 
-def box(*, length, width, height, divisions=(4, 4, 4)):
+def solid_box(*, length, width, height, divisions=(4, 4, 4)):
     """A closed box (see :func:`box_mesh`) as elements.
 
     Examples
     --------
-    >>> body = box(length=0.1, width=0.05, height=0.02, divisions=(2, 2, 1))
+    >>> body = solid_box(length=0.1, width=0.05, height=0.02, divisions=(2, 2, 1))
     >>> round(float(body.areas.sum()), 6)       # 2 (0.1*0.05 + 0.1*0.02 + 0.05*0.02)
     0.016
     """

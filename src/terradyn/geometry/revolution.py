@@ -7,7 +7,8 @@ half, and the result is the closed body of revolution.  Each 2D element
 sweeps a conical band that is cut into ``n_around`` panels; a panel's area is
 exact (``length * mean radius * d_phi``) and its centre is the band's
 area centroid, so a fully submerged panel carries the exact integral of a
-stress linear in depth.
+stress linear in depth.  A panel's corners are its four corners on the two
+rings of its band (``p = 4``).
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ from __future__ import annotations
 import numpy as np
 
 from terradyn.geometry.elements import Elements
-from terradyn.geometry3d.elements import Elements3D
 
 __all__ = ["revolve"]
 
@@ -35,8 +35,8 @@ def revolve(profile, *, n_around=48, axis_x=0.0):
 
     Returns
     -------
-    Elements3D
-        Closed when the profile is a closed outline.
+    Elements
+        3D; closed when the profile is a closed outline.
 
     Raises
     ------
@@ -53,8 +53,8 @@ def revolve(profile, *, n_around=48, axis_x=0.0):
     >>> round(float(body.areas.sum()) / np.pi, 6)      # pi + pi + 2 pi, over pi
     4.0
     """
-    if not isinstance(profile, Elements):
-        raise TypeError(f"profile: expected terradyn.geometry.Elements, got {type(profile)}")
+    if not isinstance(profile, Elements) or profile.dimension != 2:
+        raise TypeError(f"profile: expected 2D terradyn.geometry.Elements, got {_kind(profile)}")
     if profile.batch_shape != ():
         raise ValueError(f"profile: expected a single body, got batch {profile.batch_shape}")
     if isinstance(n_around, bool) or int(n_around) != n_around or int(n_around) < 3:
@@ -62,7 +62,7 @@ def revolve(profile, *, n_around=48, axis_x=0.0):
     n_around = int(n_around)
     axis_x = float(axis_x)
     start, end = profile.endpoints()
-    keep = profile.lengths > 0
+    keep = profile.areas > 0
     start, end, normals2 = start[keep], end[keep], profile.normals[keep]
     r1, r2 = start[:, 0] - axis_x, end[:, 0] - axis_x
     z1, z2 = start[:, 1], end[:, 1]
@@ -110,14 +110,27 @@ def revolve(profile, *, n_around=48, axis_x=0.0):
         axis=-1,
     ).reshape(-1, 3)
     areas = np.repeat(length * mean_r * d_phi, n_around)
-    corner_phi = np.arange(n_around) * d_phi
-    ring_r, ring_z = np.concatenate([ra, rb]), np.concatenate([za, zb])
+    corner_phi = np.arange(n_around + 1) * d_phi
+    cos_c, sin_c = np.cos(corner_phi), np.sin(corner_phi)
+
+    def ring(radius, height, turn):  # (count, n_around, 3) points at azimuth index + turn
+        part = slice(turn, n_around + turn)
+        return np.stack(
+            [
+                radius[:, None] * cos_c[part],
+                radius[:, None] * sin_c[part],
+                np.broadcast_to(height[:, None], (count, n_around)),
+            ],
+            axis=-1,
+        )
+
     corners = np.stack(
-        [
-            (ring_r[:, None] * np.cos(corner_phi)).ravel(),
-            (ring_r[:, None] * np.sin(corner_phi)).ravel(),
-            np.repeat(ring_z, n_around),
-        ],
-        axis=-1,
-    )
-    return Elements3D(centres, normals, areas, not profile.two_sided, corners)
+        [ring(ra, za, 0), ring(ra, za, 1), ring(rb, zb, 1), ring(rb, zb, 0)], axis=2
+    ).reshape(-1, 4, 3)
+    return Elements(centres, normals, areas, closed=profile.closed, corners=corners)
+
+
+def _kind(value):
+    if isinstance(value, Elements):
+        return f"{value.dimension}D Elements"
+    return type(value).__name__
