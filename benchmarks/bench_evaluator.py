@@ -5,7 +5,7 @@ orientation, depth from touching to half the diameter, oblique velocity and
 spin), cycled from a precomputed list, so nothing is cached between calls.
 Timed: ``evaluate`` (checked, fresh outputs), ``evaluate`` with ``out=``,
 ``evaluate_unchecked``, ``evaluate_batch`` per pose for B = 1, 10, 100, 1000,
-and in the same run the public per-step path (a one-step ``Motion3D`` and
+and in the same run the public per-step path (a one-step ``Motion`` and
 ``simulate_3d``).  The call overhead alone is timed on a one-face body.  All
 compiled code is warmed up before timing; each figure is the best of several
 repeats (the machine is shared, so the best is the least disturbed).
@@ -22,10 +22,10 @@ import warnings
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+from terradyn.geometry import Elements, sphere
+from terradyn.kinematics import Motion
 
 from terradyn.evaluator import Evaluator
-from terradyn.geometry3d import Elements3D, sphere
-from terradyn.kinematics3d import Motion3D
 from terradyn.laws.rft3d import RFT3DLaw
 from terradyn.simulate3d import simulate_3d
 
@@ -94,7 +94,7 @@ def main():
 
     def public(k):
         k %= count
-        motion = Motion3D(
+        motion = Motion(
             positions[k : k + 1], rotations[k], velocities[k : k + 1], omegas[k : k + 1]
         )
         simulate_3d(body, law, motion)
@@ -105,7 +105,7 @@ def main():
     rows.append(("evaluate_unchecked", best_time(unchecked, 2000)))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        rows.append(("Motion3D + simulate_3d (1 step)", best_time(public, 300)))
+        rows.append(("Motion + simulate_3d (1 step)", best_time(public, 300)))
     for name, times in rows:
         print(f"  {name:34s} {_us(times)} per call")
     baseline = rows[-1][1]
@@ -134,7 +134,7 @@ def main():
         )
 
     # the fixed cost of a call: a one-face body
-    tiny = Evaluator(Elements3D([[0.0, 0.0, 0.0]], [[0.0, 0.0, -1.0]], [1.0e-4]), law)
+    tiny = Evaluator(Elements([[0.0, 0.0, 0.0]], [[0.0, 0.0, -1.0]], [1.0e-4]), law)
 
     def tiny_checked(k):
         k %= count

@@ -23,9 +23,9 @@ import argparse
 import time
 
 import numpy as np
+from terradyn.geometry3d import revolution_mesh
 
 from terradyn.conventions import PARALLEL_TOLERANCE
-from terradyn.geometry3d import revolution_mesh
 from terradyn.shadowing3d import screened_3d, screened_translation_3d
 
 DIRECTIONS = {

@@ -116,7 +116,7 @@ def per_face_loop_3d(body, law, direction, depths, faces):
 
 
 def bench_3d(repeat, loop_faces):
-    body = td.geometry3d.sphere(radius=0.05, n_around=128, n_rings=81)
+    body = td.geometry.sphere(radius=0.05, n_around=128, n_rings=81)
     law = RFT3DLaw.from_medium(bulk_density=1500.0, internal_friction=0.5)
     direction = np.array([0.0, 0.0, -1.0])
     depths = np.linspace(0.0, 0.05, 1000)

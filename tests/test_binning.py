@@ -14,9 +14,9 @@ from scipy.spatial.transform import Rotation
 import terradyn as td
 from terradyn.binning import Submersion, binned_sums
 from terradyn.forces import cohesive_depth, stress_per_depth
-from terradyn.geometry3d.elements import Elements3D
-from terradyn.geometry3d.mesh import from_triangles
-from terradyn.kinematics3d import translation_3d
+from terradyn.geometry.elements import Elements
+from terradyn.geometry.mesh import from_triangles
+from terradyn.kinematics import translation
 from terradyn.laws import RFT3DLaw
 from terradyn.laws.projection import ProjectedLaw
 from terradyn.shadowing import screened
@@ -109,8 +109,8 @@ def _open_disk(radius=0.025, n_around=16):
 
 
 BODIES = {
-    "sphere": lambda: td.geometry3d.sphere(radius=0.03, n_around=24, n_rings=12),
-    "tilted box": lambda: td.geometry3d.box(length=0.04, width=0.03, height=0.02).transformed(
+    "sphere": lambda: td.geometry.sphere(radius=0.03, n_around=24, n_rings=12),
+    "tilted box": lambda: td.geometry.solid_box(length=0.04, width=0.03, height=0.02).transformed(
         rotation=Rotation.from_euler("xyz", [0.3, 0.5, 0.2])
     ),
     "open disk": _open_disk,
@@ -121,7 +121,7 @@ def _stepped(body, law, direction, depths, *, moment_point, inertia=False, speed
     """The same translation by the stepping simulation: the lowest vertex starts on
     the surface and sinks by ``depths``."""
     start = (0.0, 0.0, -float(body.lowest_height()))
-    motion = translation_3d(
+    motion = translation(
         direction=direction, distances=depths / -direction[2], start=start, speed=speed
     )
     return simulate_3d(body, law, motion, moment_point=moment_point, inertia=inertia)
@@ -169,8 +169,8 @@ def test_3d_translation_with_inertia_is_a_step_per_leading_face(name):
 
 
 def test_3d_batch_with_padding_equals_single_bodies():
-    sphere = td.geometry3d.sphere(radius=0.02, n_around=12, n_rings=6)
-    box = td.geometry3d.box(length=0.03, width=0.02, height=0.01, divisions=(2, 2, 1))
+    sphere = td.geometry.sphere(radius=0.02, n_around=12, n_rings=6)
+    box = td.geometry.solid_box(length=0.03, width=0.02, height=0.01, divisions=(2, 2, 1))
     n = max(sphere.count, box.count)
 
     def padded(body):
@@ -180,13 +180,13 @@ def test_3d_batch_with_padding_equals_single_bodies():
                 np.pad(body.areas, (0, extra)))  # fmt: skip
 
     parts = [padded(sphere), padded(box)]
-    batch = Elements3D(*(np.stack(p) for p in zip(*parts, strict=True)))
+    batch = Elements(*(np.stack(p) for p in zip(*parts, strict=True)))
     direction = np.array([0.0, 0.6, -0.8])
     depths = np.linspace(0.0, 0.04, 9)
     got = translation_forces_3d(batch, PROJECTED, direction, depths)
     assert got.force.shape == (2, 9, 3) and got.leading.shape == (2, n)
     for i, body in enumerate((sphere, box)):
-        alone = Elements3D(body.centres, body.normals, body.areas)  # lowest centroid, as batch
+        alone = Elements(body.centres, body.normals, body.areas)  # lowest centroid, as batch
         want = translation_forces_3d(alone, PROJECTED, direction, depths)
         np.testing.assert_allclose(got.force[i], want.force, rtol=0,
                                    atol=1e-12 * np.abs(want.force).max())  # fmt: skip
@@ -194,7 +194,7 @@ def test_3d_batch_with_padding_equals_single_bodies():
 
 
 def test_3d_errors_name_the_argument():
-    body = td.geometry3d.disk(diameter=0.05, n_around=8)
+    body = td.geometry.disk(diameter=0.05, n_around=8)
     law = RFT3DLaw(1e6)
     with pytest.raises(ValueError, match="speed: the inertial term needs the speed"):
         force_vs_depth_3d(body, COHESIVE, direction=[0, 0, -1], depths=[0.01], inertia=True)
@@ -206,7 +206,7 @@ def test_3d_errors_name_the_argument():
         force_vs_depth_3d(body, law, direction=[0, 0, -1], depths=[0.01, np.nan])
     with pytest.raises(ValueError, match="density: the inertial term needs"):
         force_vs_depth_3d(body, law, direction=[0, 0, -1], depths=[0.01], inertia=True, speed=1)
-    with pytest.raises(TypeError, match=r"body: expected terradyn\.geometry3d\.Elements3D"):
+    with pytest.raises(TypeError, match=r"body: expected a 3D terradyn\.geometry\.Elements"):
         force_vs_depth_3d(td.geometry.plate(length=0.02, width=0.01), law,
                           direction=[0, 0, -1], depths=[0.01])  # fmt: skip
     with pytest.warns(InertiaWarning, match="Froude number"):
@@ -215,7 +215,7 @@ def test_3d_errors_name_the_argument():
 
 def test_3d_memory_is_bounded():
     # 20480 faces x 4000 depths would be 650 MB as a dense float array
-    body = td.geometry3d.sphere(radius=0.05, n_around=128, n_rings=81)
+    body = td.geometry.sphere(radius=0.05, n_around=128, n_rings=81)
     assert body.count == 20480
     depths = np.linspace(0.0, 0.1, 4000)
     force_vs_depth_3d(body, RFT3DLaw(1e6), direction=[0, 0, -1], depths=depths[:2])  # warm
@@ -235,7 +235,7 @@ COHESIVE2D = dataclasses.replace(LAW2D, cohesion=150.0)
 def _dense_translation(body, law, direction, depths, *, shadowing, moment_point):
     """The dense (..., k, n) computation that force_vs_depth used before the binning."""
     velocities = np.broadcast_to(direction, body.centres.shape)
-    per_depth, leading = stress_per_depth(body.normals, velocities, law, two_sided=body.two_sided)
+    per_depth, leading = stress_per_depth(body.normals, velocities, law, closed=body.closed)
     shaded = (
         screened(body.centres, body.normals, body.lengths, velocities) & leading
         if shadowing

@@ -8,10 +8,8 @@ from scipy.spatial.transform import Rotation
 
 import terradyn as td
 from terradyn.evaluator import Evaluator
-from terradyn.geometry import Elements, plate
-from terradyn.geometry3d import Elements3D, box, disk, sphere
+from terradyn.geometry import Elements, disk, plate, solid_box, sphere
 from terradyn.kinematics import Motion
-from terradyn.kinematics3d import Motion3D
 from terradyn.laws import ProjectedLaw, RFT3DLaw
 from terradyn.simulate import simulate
 from terradyn.simulate3d import simulate_3d
@@ -36,7 +34,7 @@ def _poses(count, seed, *, depth=0.03, speed=0.2, spin=3.0):
 
 def _reference_3d(body, material, pose, **options):
     position, matrix, velocity, omega = pose
-    motion = Motion3D(position[None], Rotation.from_matrix(matrix), velocity[None], omega[None])
+    motion = Motion(position[None], Rotation.from_matrix(matrix), velocity[None], omega[None])
     history = simulate_3d(body, material, motion, **options)
     return history.force[0], history.moment[0]
 
@@ -77,7 +75,7 @@ def test_sphere_with_cohesion_and_inertia_equals_simulate_3d():
 @pytest.mark.filterwarnings("ignore::terradyn.simulate3d.InertiaWarning")
 def test_tilted_box_with_cohesion_and_inertia_equals_simulate_3d():
     tilt = Rotation.from_euler("xyz", [0.3, -0.4, 0.2])
-    body = box(length=0.08, width=0.05, height=0.03).transformed(
+    body = solid_box(length=0.08, width=0.05, height=0.03).transformed(
         rotation=tilt, translation=(0.01, 0.0, 0.02)
     )
     _check_3d(body, _rft_material(), inertia=True, seed=1)
@@ -87,7 +85,7 @@ def test_tilted_box_with_cohesion_and_inertia_equals_simulate_3d():
 @pytest.mark.filterwarnings("ignore::terradyn.simulate3d.InertiaWarning")
 def test_open_disk_equals_simulate_3d():
     pad = disk(diameter=0.1, thickness=0.01, n_around=24)
-    shell = Elements3D(pad.centres, pad.normals, pad.areas, closed=False)
+    shell = Elements(pad.centres, pad.normals, pad.areas, closed=False)
     evaluator = _check_3d(shell, RFT3DLaw(1.0e6, surface_friction=0.3), seed=3)
     assert not evaluator.closed
     # open and closed differ (the open shell also pushes with its trailing side)
@@ -101,7 +99,7 @@ def test_open_disk_equals_simulate_3d():
 @pytest.mark.parametrize("closed", [True, False])
 def test_projected_law_equals_simulate_3d(closed):
     body = sphere(radius=0.04, n_around=16, n_rings=8)
-    body = Elements3D(body.centres, body.normals, body.areas, closed=closed)
+    body = Elements(body.centres, body.normals, body.areas, closed=closed)
     evaluator = _check_3d(body, ProjectedLaw(LI), moment_point=[0.0, 0.01, 0.0], seed=4)
     assert not evaluator.compiled
     # a 2D Material in 3D: the projection, with the Material's cohesion and inertia
@@ -140,7 +138,8 @@ def test_2d_equals_simulate_without_shadowing(material, two_sided):
         [[-0.03, 0.0], [0.03, 0.0], [0.04, 0.02], [0.0, 0.035], [-0.04, 0.02]],
         width=0.05, n_elements=40,
     )  # fmt: skip
-    body = Elements(outline.centres, outline.normals, outline.lengths, outline.width, two_sided)
+    body = Elements(outline.centres, outline.normals, outline.areas, closed=not two_sided,
+                    width=outline.width)
     motion = _motion_2d(12, seed=7)
     history = simulate(body, material, motion, shadowing=False, surface_height=0.005)
     evaluator = Evaluator(body, material, surface_height=0.005)
@@ -235,7 +234,7 @@ def test_batched_bodies_pose_k_moves_body_k():
         for b in (small, large)
     ]
     areas = [np.concatenate([b.areas, np.zeros(count - b.count)]) for b in (small, large)]
-    batch = Elements3D(np.stack(padded), np.stack(normals), np.stack(areas))
+    batch = Elements(np.stack(padded), np.stack(normals), np.stack(areas))
     law = RFT3DLaw(1.0e6)
     evaluator = Evaluator(batch, law)
     positions, matrices, velocities, omegas = _poses(2, seed=5, depth=0.02)
@@ -254,9 +253,9 @@ def test_batched_bodies_pose_k_moves_body_k():
 
 @pytest.mark.parametrize("material", [RFT3DLaw(1.0e6), ProjectedLaw(LI)], ids=["rft3d", "proj"])
 def test_zero_area_padding_changes_nothing_3d(material):
-    body = box(length=0.04, width=0.03, height=0.02)
+    body = solid_box(length=0.04, width=0.03, height=0.02)
     extra = 7
-    padded = Elements3D(
+    padded = Elements(
         np.concatenate([body.centres, np.full((extra, 3), -0.5)]),
         np.concatenate([body.normals, np.tile([0.0, 0.0, -1.0], (extra, 1))]),
         np.concatenate([body.areas, np.zeros(extra)]),

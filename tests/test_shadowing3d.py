@@ -16,7 +16,7 @@ import pytest
 
 import terradyn as td
 from terradyn.conventions import PARALLEL_TOLERANCE, is_leading
-from terradyn.geometry3d import extrude, revolution_mesh, sphere
+from terradyn.geometry import extrude, revolution_mesh, sphere
 from terradyn.shadowing import screened
 from terradyn.shadowing3d import body_size, screened_3d, screened_translation_3d
 
@@ -181,7 +181,7 @@ def extruded_triangles(profile, prism, n_width):
 
 
 def _sphere_mesh(radius, n_around, n_rings):
-    # the profile of terradyn.geometry3d.sphere
+    # the profile of terradyn.geometry.sphere
     polar = np.linspace(0.0, np.pi, n_rings + 1)
     r = radius * np.sin(polar)
     r[0] = r[-1] = 0.0
@@ -369,7 +369,7 @@ def test_an_extruded_profile_moving_in_the_x_z_plane_matches_2d(name):
     for angle in angles:
         d2 = np.array([np.cos(angle), np.sin(angle)])
         d3 = np.array([d2[0], 0.0, d2[1]])
-        lead2 = is_leading(profile.normals, d2, two_sided=profile.two_sided)
+        lead2 = is_leading(profile.normals, d2, closed=profile.closed)
         lead2 = np.broadcast_to(lead2, (profile.count,))
         expected = screened(profile.centres, profile.normals, profile.lengths, d2) & lead2
         if prism.closed:

@@ -272,9 +272,9 @@ def _fourier2d_pose(body, angle, position, velocity, omega, table, parameters, h
     ``(fx, fz, moment)``; the per-element arithmetic of
     ``terradyn.forces._first_order_stress_loop``.
 
-    ``parameters`` = (two-sided, cohesive depth [m], rest speed [m/s], moment
+    ``parameters`` = (closed, cohesive depth [m], rest speed [m/s], moment
     point (2) [m])."""
-    two_sided, offset, rest_speed = parameters[0] != 0.0, parameters[1], parameters[2]
+    closed, offset, rest_speed = parameters[0] != 0.0, parameters[1], parameters[2]
     if (
         _not_finite(position)
         | _not_finite(velocity)
@@ -299,7 +299,7 @@ def _fourier2d_pose(body, angle, position, velocity, omega, table, parameters, h
         nz = s * bx + c * bz
         vx = v0x - omega * oz
         vz = v0z + omega * ox
-        c2b, s2b, cg, sg, sign, lead = frame_2d(nx, nz, vx, vz, two_sided)
+        c2b, s2b, cg, sg, sign, lead = frame_2d(nx, nz, vx, vz, closed)
         if not lead:
             continue
         alpha_x, alpha_z = first_order_alpha(c2b, s2b, cg, sg, table)
@@ -449,7 +449,7 @@ def _body_tables(body):
             f"got {normals.shape} and {areas.shape}"
         )
     dimension = centres.shape[-1]
-    closed = bool(getattr(body, "closed", not getattr(body, "two_sided", False)))
+    closed = bool(body.closed)
     table = np.concatenate([centres, normals, areas[..., None]], axis=-1)
     if table.ndim == 2:
         table = table[None]
@@ -467,11 +467,11 @@ class Evaluator:
 
     Parameters
     ----------
-    body : Elements or Elements3D
+    body : Elements
         A 2D (x, z) or 3D body in its own frame, or a batch of ``B0`` bodies
         (batch shape ``(B0,)``, e.g. padded by zero-area elements) for
         :meth:`evaluate_batch`.  Only ``centres``, ``normals``, ``areas`` and
-        the closedness (``closed``, or ``not two_sided``) are read; the
+        the closedness ``closed`` are read; the
         arrays are copied once, so later changes to them are not seen.
     material : Material or stress law
         3D: anything :func:`terradyn.simulate3d.medium_parameters` accepts
@@ -524,7 +524,7 @@ class Evaluator:
     --------
     >>> import numpy as np, terradyn as td
     >>> from terradyn.laws import RFT3DLaw
-    >>> pad = td.geometry3d.disk(diameter=0.1, n_around=32)
+    >>> pad = td.geometry.disk(diameter=0.1, n_around=32)
     >>> evaluator = Evaluator(pad, RFT3DLaw(1e6))
     >>> force, moment = evaluator.evaluate([0, 0, -0.05], np.eye(3), [0, 0, -0.01], [0, 0, 0])
     >>> area = 16 * np.sin(2 * np.pi / 32) * 0.05**2         # bottom polygon [m^2]
@@ -600,7 +600,7 @@ class Evaluator:
         if self.compiled:
             self._coefficients = np.ascontiguousarray(table, dtype=float)
             self._parameters = np.array(
-                [float(not self.closed), self._offset, self.rest_speed, *self.moment_point]
+                [float(self.closed), self._offset, self.rest_speed, *self.moment_point]
             )
             self._single_kernel, self._batch_kernel = _fourier2d_single, _fourier2d_batch
 
@@ -874,7 +874,7 @@ class Evaluator:
         )  # fmt: skip
         stresses, _ = element_stresses(
             states[..., 2:4], states[..., 4:6], states[..., 7], self.law,
-            two_sided=not self.closed,
+            closed=self.closed,
         )  # fmt: skip
         if self.rest_speed > 0.0:
             stresses = stresses * np.minimum(1.0, states[..., 6] / self.rest_speed)[..., None]

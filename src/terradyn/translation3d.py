@@ -21,12 +21,12 @@ face and one binning pass over the depths (:mod:`terradyn.binning`):
 
 Depth convention (the same as the 2D :func:`terradyn.force_vs_depth`):
 ``depths`` are depths of the body's lowest point below the free surface, the
-lowest vertex when the body carries its vertices (else its lowest face
+lowest corner when the body carries its corners (else its lowest face
 centroid), so that at depth 0 the body just touches the surface.  A face is
 submerged when its centroid is below the surface: ``depth > h``, with ``h``
 the height of its centroid above the lowest point.  This equals
 :func:`terradyn.simulate3d.simulate_3d` of
-:func:`terradyn.kinematics3d.translation_3d` started with the lowest point
+:func:`terradyn.kinematics.translation` started with the lowest point
 on the surface, to rounding (``tests/test_binning.py``).
 
 Cost ``O(n log k + k)`` for ``n`` faces and ``k`` depths, memory ``O(n + k)``
@@ -40,7 +40,7 @@ import numpy as np
 from terradyn.binning import binned_sums
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.forces3d import vertical_scale
-from terradyn.geometry3d.elements import Elements3D
+from terradyn.geometry.elements import Elements
 from terradyn.simulate3d import ForceHistory3D, _warn_froude, medium_parameters
 
 __all__ = ["force_vs_depth_3d", "translation_forces_3d"]
@@ -65,7 +65,8 @@ def translation_forces_3d(
 
     Parameters
     ----------
-    body : Elements3D
+    body : Elements
+        A 3D body (``dimension == 3``).
         Batch shape ``(...)``, ``n`` faces per body (zero area: padding).
     law : Material, 3D law or 2D law
         Through :func:`terradyn.simulate3d.medium_parameters`: a 2D law is
@@ -122,6 +123,12 @@ def translation_forces_3d(
     return ForceHistory3D(np.broadcast_to(depths, area.shape), force, moment, area, leading, None)
 
 
+def _describe(body):
+    if isinstance(body, Elements):
+        return f"a {body.dimension}D Elements"
+    return type(body).__name__
+
+
 def _vector(value, name, unit):
     array = np.asarray(value, dtype=float)
     if array.shape != (3,) or not np.isfinite(array).all():
@@ -141,7 +148,8 @@ def force_vs_depth_3d(
 
     Parameters
     ----------
-    body : Elements3D
+    body : Elements
+        A single 3D body.
         A single body in its own frame (its position at depth 0 is where
         its lowest point touches the surface).
     material : Material, 3D law or 2D law
@@ -150,7 +158,7 @@ def force_vs_depth_3d(
     direction : array_like, shape (3,)
         Direction of motion (any non-zero length) [-].
     depths : array_like, shape (k,)
-        Depths of the body's lowest point (lowest vertex) below the free
+        Depths of the body's lowest point (lowest corner) below the free
         surface [m]; 0 is just touching.
     moment_point : array_like, shape (3,), optional
         Body-frame point the moment is taken about [m] (default the frame
@@ -177,7 +185,7 @@ def force_vs_depth_3d(
     Raises
     ------
     TypeError
-        If ``body`` is not an Elements3D.
+        If ``body`` is not a 3D Elements.
     ValueError
         For a batch of bodies, a zero or non-finite direction, empty or
         non-finite depths, a bad moment point, or ``inertia`` without a
@@ -187,14 +195,14 @@ def force_vs_depth_3d(
     --------
     >>> import numpy as np, terradyn as td
     >>> from terradyn.laws import RFT3DLaw
-    >>> pad = td.geometry3d.disk(diameter=0.1, n_around=32)
+    >>> pad = td.geometry.disk(diameter=0.1, n_around=32)
     >>> h = force_vs_depth_3d(pad, RFT3DLaw(1e6), direction=[0, 0, -1], depths=[0.05])
     >>> area = 16 * np.sin(2 * np.pi / 32) * 0.05**2         # bottom polygon [m^2]
     >>> round(float(h.force[0, 2] / (0.875760758e6 * area * 0.05)), 9)
     1.0
     """
-    if not isinstance(body, Elements3D):
-        raise TypeError(f"body: expected terradyn.geometry3d.Elements3D, got {type(body).__name__}")
+    if not isinstance(body, Elements) or body.dimension != 3:
+        raise TypeError(f"body: expected a 3D terradyn.geometry.Elements, got {_describe(body)}")
     if body.batch_shape != ():
         raise ValueError(
             f"body: expected a single body, got a batch of shape {body.batch_shape}; "
