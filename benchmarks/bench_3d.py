@@ -1,6 +1,6 @@
 """Benchmark: 3D-RFT forces on a 10^4-triangle body along 1000 steps.
 
-The library's path (:func:`terradyn.simulate3d.simulate_3d`; for the 3D-RFT
+The library's path (:func:`terradyn.stepping3d.simulate_3d`; for the 3D-RFT
 law one compiled pass over steps x elements, ``terradyn.jit``; warmed up once
 before timing, so compilation is not timed) is timed on all steps.  A plain
 per-element Python loop (pure ``math`` on floats, the local (r, theta, z)
@@ -23,7 +23,7 @@ from scipy.spatial.transform import Rotation
 from terradyn.geometry3d import sphere
 from terradyn.kinematics3d import Motion3D
 from terradyn.laws.rft3d import AGARWAL2023_COEFFICIENTS, RFT3DLaw
-from terradyn.simulate3d import simulate_3d
+from terradyn.stepping3d import simulate_3d
 
 C = AGARWAL2023_COEFFICIENTS.tolist()
 

@@ -13,7 +13,7 @@ from terradyn.geometry3d import Elements3D, box, concatenate, cone, disk, extrud
 from terradyn.kinematics3d import Motion3D, translation_3d
 from terradyn.laws import ProjectedLaw, RFT3DLaw
 from terradyn.laws.rft3d import local_alpha
-from terradyn.simulate3d import InertiaWarning, simulate_3d
+from terradyn.stepping3d import InertiaWarning, simulate_3d
 
 GENERIC = td.materials.get("li2013-generic")
 SLOW = 0.01  # m/s: Froude number far below 1.5 for these bodies

@@ -17,7 +17,7 @@ import terradyn as td
 from terradyn.forces3d import element_stresses_3d, resultants_3d
 from terradyn.kinematics3d import Motion3D, point_velocities_3d
 from terradyn.laws import RFT3DLaw
-from terradyn.simulate3d import medium_parameters, simulate_3d
+from terradyn.stepping3d import medium_parameters, simulate_3d
 
 MATERIAL = dataclasses.replace(
     td.materials.get("poppy-cp"), cohesion=120.0, density=1300.0, inertia_coefficient=0.8

@@ -11,7 +11,7 @@ from scipy.spatial.transform import Rotation
 import terradyn as td
 from terradyn.geometry3d import extrude
 from terradyn.kinematics3d import Motion3D
-from terradyn.simulate3d import simulate_3d
+from terradyn.stepping3d import simulate_3d
 
 COHESION = 150.0  # Pa
 LAW = dataclasses.replace(td.materials.get("li2013-generic"), cohesion=COHESION)

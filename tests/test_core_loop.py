@@ -14,7 +14,7 @@ import pytest
 import terradyn as td
 from _core_reference import elements_from_vertices, loop_forces
 from terradyn.kinematics import Motion
-from terradyn.simulate import translation_forces
+from terradyn.translation import translation_forces
 from test_core_laws import GENERIC, POPPY_LP
 
 CM = 0.01

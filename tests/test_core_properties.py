@@ -11,7 +11,7 @@ from scipy.spatial import ConvexHull
 
 import terradyn as td
 from terradyn.geometry import Elements
-from terradyn.simulate import translation_forces
+from terradyn.translation import translation_forces
 
 CM = 0.01
 WIDTH = 0.01

@@ -261,7 +261,7 @@ def test_angle_sum_fast_path_equals_the_law_itself(small_family):
 def test_core_translation_forces_batch_axis_equals_single_bodies(small_family):
     # the core's batched path (checked for the brief): a (27, n, 2) batch at once
     # equals 27 single-body calls, and equals the design kernel
-    from terradyn.simulate import translation_forces
+    from terradyn.translation import translation_forces
 
     body = small_family.elements(np.arange(small_family.size))
     depths = np.linspace(0, 0.05, 11)

@@ -66,3 +66,29 @@ def test_compiled_code_is_saved_in_the_fingerprint_folder():
     saved = {path.name for path in folder.rglob("*.nbi")}
     assert any(name.startswith("forces._first_order_stress_loop") for name in saved), saved
     assert any(name.startswith("conventions") for name in saved), saved
+
+
+@jit.compiled
+def _helper_of_test(value):
+    return value + 1.0
+
+
+@jit.compiled
+def _caller_of_test(values):
+    total = 0.0
+    for value in values:
+        total += _helper_of_test(value)
+    return total
+
+
+def test_a_compiled_function_calling_a_compiled_helper_compiles_both_on_first_call():
+    # the proxies defer numba; the outer one's first call must hand numba the helper's
+    # dispatcher (numba cannot type a proxy), and the module's names become dispatchers
+    namespace = globals()
+    caller, helper = namespace["_caller_of_test"], namespace["_helper_of_test"]
+    assert isinstance(caller, jit._Deferred)
+    assert caller(np.arange(3.0)) == 6.0
+    assert namespace["_caller_of_test"] is caller.dispatcher
+    assert namespace["_helper_of_test"] is helper.dispatcher
+    assert not isinstance(helper.dispatcher, jit._Deferred)
+    assert helper(1.0) == 2.0

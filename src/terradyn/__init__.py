@@ -8,29 +8,42 @@ Quick start
 >>> hist = td.force_vs_depth(plate, law, gamma=np.radians(90), depths=[0.0, 0.05])
 >>> round(float(hist.force[-1, 1]), 3)     # alpha_z(0, 90 deg) * area * depth [N]
 47.5
+
+``import terradyn`` loads the core only (conventions, checks, jit, geometry,
+kinematics, laws, material, forces, translation, stepping); numba, scipy and
+matplotlib load on first use, and the other sub-packages (design, fitting,
+experiments, dynamics, materials, gravity, io, plotting, cli, the 3D modules)
+on first attribute access (``td.design``), PEP 562.
 """
 
-from terradyn import (
-    conventions,
-    design,
-    dynamics,
-    experiments,
-    fitting,
-    forces3d,
-    geometry,
-    geometry3d,
-    gravity,
-    kinematics,
-    kinematics3d,
-    laws,
-    materials,
-    simulate3d,
-)
-from terradyn.forces import element_stresses, resultants
-from terradyn.material import Material
-from terradyn.simulate import ForceHistory, force_vs_depth, simulate
+import importlib
 
-__version__ = "0.1.0"
+from terradyn import conventions, geometry, kinematics, laws
+from terradyn._version import __version__
+from terradyn.forces import element_stresses, resultants
+from terradyn.history import ForceHistory
+from terradyn.material import Material
+from terradyn.stepping import simulate
+from terradyn.translation import force_vs_depth
+
+#: sub-modules imported on first attribute access
+_LAZY_MODULES = frozenset(
+    {
+        "cli",
+        "design",
+        "dynamics",
+        "experiments",
+        "fitting",
+        "forces3d",
+        "geometry3d",
+        "gravity",
+        "io",
+        "kinematics3d",
+        "materials",
+        "plotting",
+        "stepping3d",
+    }
+)
 
 __all__ = [
     "ForceHistory",
@@ -53,5 +66,15 @@ __all__ = [
     "materials",
     "resultants",
     "simulate",
-    "simulate3d",
+    "stepping3d",
 ]
+
+
+def __getattr__(name):
+    if name in _LAZY_MODULES:
+        return importlib.import_module(f"terradyn.{name}")
+    raise AttributeError(f"module 'terradyn' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | _LAZY_MODULES)

@@ -2,7 +2,7 @@
 
 The functions here trust their inputs (shapes as documented, unit normals,
 finite or deliberately NaN values); the friendly layer in
-:mod:`terradyn.simulate` validates.  NaN in gives NaN out.
+:mod:`terradyn.translation` and :mod:`terradyn.stepping` validate.  NaN in gives NaN out.
 """
 
 from __future__ import annotations

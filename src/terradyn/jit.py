@@ -9,7 +9,7 @@ one pass.  Each compiled function is the only implementation of what it
 computes (the trig-free element frame of :mod:`terradyn.conventions`, the
 Fourier sum of :mod:`terradyn.laws.fourier`, the 3D-RFT law in the fixed
 frame, and the fused stress loops of :mod:`terradyn.forces` and
-:mod:`terradyn.simulate3d`); the angle-based definitions they are tested
+:mod:`terradyn.stepping3d`); the angle-based definitions they are tested
 against (``conventions.intrusion_angles``, ``laws.fourier.design_matrix``,
 ``laws.rft3d.basis`` and ``local_alpha``) stay in NumPy.
 
@@ -35,6 +35,16 @@ Options, and why:
   kernels compile in every process instead of failing.  Outdated folders in
   the package's own ``__pycache__`` are removed; the shared ones are not.
 
+Compilation is deferred: :func:`compiled` imports nothing and returns a
+light proxy, so that ``import terradyn`` does not load numba (about 0.4 s).
+The first call of a proxy imports numba and makes the dispatchers of the
+function and of every compiled helper it calls (found through its globals,
+transitively), with the options and the cache folder above; it then puts the
+dispatchers in place of the proxies in the globals of the package's modules,
+so that numba sees dispatchers when it types a function that calls a helper,
+and later calls reach the dispatcher directly (a proxy still held elsewhere,
+e.g. imported by name before, forwards to it).
+
 ``NUMBA_DISABLE_JIT=1`` runs the same functions as plain Python (slowly, and
 Python raises ``ZeroDivisionError`` where the compiled code gives inf/NaN),
 for debugging with pdb.
@@ -46,11 +56,10 @@ import functools
 import hashlib
 import os
 import shutil
+import sys
 import tempfile
+import threading
 from pathlib import Path
-
-import numba
-from numba.core import config
 
 __all__ = ["KERNEL_SOURCES", "cache_directory", "compiled", "fingerprint"]
 
@@ -62,7 +71,7 @@ KERNEL_SOURCES = (
     "forces.py",
     "laws/fourier.py",
     "laws/rft3d.py",
-    "simulate3d.py",
+    "stepping3d.py",
     "design/kernel.py",
 )
 
@@ -72,6 +81,8 @@ _PACKAGE = Path(__file__).resolve().parent
 def fingerprint(root=_PACKAGE):
     """Hash [hex, 16 characters] of the kernel sources under ``root`` and of
     the numba version: the name of the cache folder."""
+    import numba
+
     digest = hashlib.sha256(numba.__version__.encode())
     for name in KERNEL_SOURCES:
         digest.update(name.encode())
@@ -123,7 +134,8 @@ def cache_directory():
 
 
 def compiled(function):
-    """Compile ``function`` with the project's options (module notes).
+    """Compile ``function`` with the project's options (module notes), on its
+    first call.
 
     Parameters
     ----------
@@ -133,8 +145,87 @@ def compiled(function):
     Returns
     -------
     callable
-        The compiled dispatcher; it compiles on first call per argument types.
+        A proxy that, on its first call, makes the numba dispatcher (and those
+        of the compiled helpers ``function`` calls) and then forwards to it;
+        the dispatcher compiles on first call per argument types.
     """
+    return _Deferred(function)
+
+
+class _Deferred:
+    """A function waiting to be handed to numba (see :func:`compiled`)."""
+
+    def __init__(self, function):
+        functools.update_wrapper(self, function)
+        self._function = function
+        self._dispatcher = None
+
+    def __call__(self, *args, **kwargs):
+        dispatcher = self._dispatcher
+        if dispatcher is None:
+            dispatcher = _materialise(self)
+        return dispatcher(*args, **kwargs)
+
+    @property
+    def dispatcher(self):
+        """The numba dispatcher (the plain function under ``NUMBA_DISABLE_JIT``)."""
+        return self._dispatcher if self._dispatcher is not None else _materialise(self)
+
+    def __repr__(self):
+        state = "pending" if self._dispatcher is None else "ready"
+        return f"<compiled function {self.__module__}.{self.__qualname__} ({state})>"
+
+
+_LOCK = threading.RLock()
+
+
+def _global_names(code):
+    """Every global name ``code`` and the code objects nested in it load."""
+    names = set(code.co_names)
+    for constant in code.co_consts:
+        if hasattr(constant, "co_names"):
+            names |= _global_names(constant)
+    return names
+
+
+def _materialise(proxy):
+    """Make the dispatchers of ``proxy`` and of the compiled helpers it calls,
+    transitively, and put them in place of the proxies in the globals of the
+    modules concerned; return the dispatcher of ``proxy``."""
+    with _LOCK:
+        if proxy._dispatcher is not None:
+            return proxy._dispatcher
+        pending, stack = {}, [proxy]
+        while stack:
+            current = stack.pop()
+            if id(current) in pending:
+                continue
+            pending[id(current)] = current
+            namespace = current._function.__globals__
+            for name in _global_names(current._function.__code__):
+                value = namespace.get(name)
+                if isinstance(value, _Deferred) and value._dispatcher is None:
+                    stack.append(value)
+        for current in pending.values():
+            current._dispatcher = _compile(current._function)
+        namespaces = {
+            id(p._function.__globals__): p._function.__globals__ for p in pending.values()
+        }
+        for name, module in list(sys.modules.items()):
+            if name == "terradyn" or name.startswith("terradyn."):
+                namespaces.setdefault(id(module.__dict__), module.__dict__)
+        for namespace in namespaces.values():
+            for name, value in list(namespace.items()):
+                if isinstance(value, _Deferred) and value._dispatcher is not None:
+                    namespace[name] = value._dispatcher
+        return proxy._dispatcher
+
+
+def _compile(function):
+    """The numba dispatcher of ``function`` with the project's options and cache."""
+    import numba
+    from numba.core import config
+
     options = {"nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
     folder = cache_directory()
     if folder is None:

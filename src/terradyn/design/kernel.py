@@ -1,6 +1,6 @@
 """The sweep kernel: forces on a batch of bodies translated along one direction.
 
-This is :func:`terradyn.simulate.translation_forces` specialised to what a
+This is :func:`terradyn.translation.translation_forces` specialised to what a
 design sweep needs (forces at every depth, nothing per element), and made
 faster by exact reformulations of the core:
 
@@ -33,7 +33,7 @@ The angles, the leading test and the stress direction come from
 :mod:`terradyn.conventions`, so the conventions stay in one place.
 ``tests/test_design_sweep.py`` checks the kernel against per-shape calls of
 :func:`terradyn.force_vs_depth` and against the core's batched
-:func:`~terradyn.simulate.translation_forces`.  Like the core, the kernel
+:func:`~terradyn.translation.translation_forces`.  Like the core, the kernel
 trusts its inputs.
 """
 

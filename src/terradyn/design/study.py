@@ -217,7 +217,7 @@ def run_study(
     curve_gamma = np.radians(CURVE_GAMMA_DEG)
     curves = {}
     from terradyn.geometry.elements import Elements
-    from terradyn.simulate import force_vs_depth
+    from terradyn.translation import force_vs_depth
 
     depths = spec.depths
     for index, label in zip(samples, labels, strict=True):

@@ -34,7 +34,7 @@ Gravity
 The material is carried to the touchdown gravity with
 :func:`terradyn.gravity.at_gravity` (frictional part times ``g /
 g_measured``, cohesion unchanged).  A quasi-static run at a Froude number
-``|v0|^2 / (g L)`` above 1.5 warns (:class:`~terradyn.simulate3d.InertiaWarning`).
+``|v0|^2 / (g L)`` above 1.5 warns (:class:`~terradyn.stepping3d.InertiaWarning`).
 """
 
 from __future__ import annotations
@@ -50,7 +50,7 @@ from terradyn.forces3d import element_stresses_3d
 from terradyn.geometry3d.elements import Elements3D
 from terradyn.gravity import at_gravity, surface_gravity
 from terradyn.material import Material
-from terradyn.simulate3d import _warn_froude, froude_number, medium_parameters
+from terradyn.stepping3d import _warn_froude, froude_number, medium_parameters
 
 __all__ = ["LanderLeg", "Touchdown", "touchdown"]
 

@@ -44,7 +44,7 @@ from terradyn.conventions import CM
 from terradyn.experiments.dataset import ExperimentDataset, Trial
 from terradyn.geometry import plate
 from terradyn.material import Material
-from terradyn.simulate import force_vs_depth
+from terradyn.translation import force_vs_depth
 
 __all__ = ["StudyProtocol", "simulate_experiment"]
 

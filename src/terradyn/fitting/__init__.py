@@ -10,6 +10,7 @@
 True
 """
 
+from terradyn.fitting import compare, validation
 from terradyn.fitting.cohesion import fit_cohesion
 from terradyn.fitting.fourier_fit import FitResult, fit_law, undetermined_terms
 from terradyn.fitting.lines import LineFit, fit_line
@@ -30,11 +31,13 @@ __all__ = [
     "FitResult",
     "LineFit",
     "alpha_table",
+    "compare",
     "fit_cohesion",
     "fit_law",
     "fit_line",
     "plate_stress",
     "read_alpha_table",
     "undetermined_terms",
+    "validation",
     "write_alpha_table",
 ]

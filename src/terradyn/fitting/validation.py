@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from terradyn.simulate import force_vs_depth
+from terradyn.translation import force_vs_depth
 
 __all__ = ["Validation", "validate_forces"]
 

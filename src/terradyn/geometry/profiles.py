@@ -11,7 +11,6 @@ and only matter for drawing.
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import CubicSpline, PchipInterpolator
 
 from terradyn.geometry.elements import Elements
 
@@ -272,6 +271,8 @@ def spline(control_points, *, width, closed=False, n_elements=64, method="cubic"
     if closed:
         points = np.vstack([points, points[:1]])
     chord = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
+    from scipy.interpolate import CubicSpline, PchipInterpolator  # loaded on first use
+
     if closed:
         curve = CubicSpline(chord, points, bc_type="periodic")
     elif method == "pchip":

@@ -14,7 +14,7 @@ from terradyn.cli.main import CommandError
 from terradyn.conventions import CM
 from terradyn.io.atomic import write_text_atomic
 from terradyn.io.shapes import read_points
-from terradyn.simulate import force_vs_depth
+from terradyn.translation import force_vs_depth
 
 #: built-in shapes, sizes in cm (the plate is the powder study's 2.5 cm plate)
 SHAPES = {

@@ -1,67 +1,23 @@
-"""A body along a motion -> force and moment history.
+"""A 2D body translated into the medium -> forces at each depth.
 
 :func:`force_vs_depth` is the fast path for pure translation: the direction of
 motion is the same for every element and step, so the angles, the leading set
 and the screened set are computed once, and each depth costs one matrix
-product.  :func:`simulate` handles any rigid 2D motion (rotation included)
-step by step, vectorised over steps and elements.
+product.  Any rigid 2D motion (rotation included) is
+:func:`terradyn.stepping.simulate`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from terradyn.forces import cohesive_depth, element_stresses, resultants, stress_per_depth
+from terradyn.forces import cohesive_depth, stress_per_depth
 from terradyn.geometry.elements import Elements
-from terradyn.kinematics import (
-    Motion,
-    direction_from_intrusion_angle,
-    point_velocities,
-    unit_direction,
-)
+from terradyn.history import ForceHistory
+from terradyn.kinematics import direction_from_intrusion_angle, unit_direction
 from terradyn.shadowing import screened
 
-__all__ = ["ForceHistory", "force_vs_depth", "simulate", "translation_forces"]
-
-
-@dataclass(frozen=True)
-class ForceHistory:
-    """Forces on a body along its motion.
-
-    Attributes
-    ----------
-    depth : numpy.ndarray, shape (..., k)
-        Depth of the body's lowest point below the free surface [m]
-        (negative when it is above).
-    force : numpy.ndarray, shape (..., k, 2)
-        (Fx, Fz) in the fixed frame [N].
-    moment : numpy.ndarray, shape (..., k)
-        Moment about the body-fixed ``moment_point`` [N m], counter-clockwise.
-    area : numpy.ndarray, shape (..., k)
-        Submerged area (elements whose centre is below the surface) [m^2].
-    leading, screened : numpy.ndarray of bool, shape (..., n) or (..., k, n)
-        Elements that lead, and leading elements screened by shadowing.
-    stresses : numpy.ndarray, shape (..., k, n, 2) or None
-        Per-element stresses [Pa], when asked for.
-    """
-
-    depth: np.ndarray
-    force: np.ndarray
-    moment: np.ndarray
-    area: np.ndarray
-    leading: np.ndarray
-    screened: np.ndarray
-    stresses: np.ndarray | None = None
-
-    def __post_init__(self):
-        for name in ("depth", "force", "moment", "area", "leading", "screened", "stresses"):
-            value = getattr(self, name)
-            if value is not None:
-                value = np.array(value)
-                value.setflags(write=False)
-                object.__setattr__(self, name, value)
+__all__ = ["force_vs_depth", "translation_forces"]
 
 
 def _check_body(body):
@@ -196,7 +152,7 @@ def force_vs_depth(
     if body.batch_shape != ():
         raise ValueError(
             f"body: expected a single body, got a batch of shape {body.batch_shape}; "
-            "use terradyn.simulate.translation_forces for batches"
+            "use terradyn.translation.translation_forces for batches"
         )
     unit = _direction(gamma, direction)
     depths = np.asarray(depths, dtype=float)
@@ -213,63 +169,4 @@ def force_vs_depth(
         shadowing=bool(shadowing),
         moment_point=moment_point,
         return_stresses=return_stresses,
-    )
-
-
-def simulate(body, law, motion, *, shadowing=True, surface_height=0.0, return_stresses=False):
-    """Forces on a body along any rigid 2D motion.
-
-    Parameters
-    ----------
-    body : Elements
-        A single body in its own frame.
-    law : Material or stress law
-    motion : Motion
-        Frame positions, angles and (angular) velocities per step.
-    shadowing : bool
-    surface_height : float
-        Height of the free surface [m].
-    return_stresses : bool
-
-    Returns
-    -------
-    ForceHistory
-        ``depth`` is the depth of the lowest point; ``moment`` is about the
-        frame origin at each step; ``leading`` and ``screened`` are (k, n).
-    """
-    _check_body(body)
-    _check_law(law)
-    if not isinstance(motion, Motion):
-        raise TypeError(f"motion: expected terradyn.kinematics.Motion, got {type(motion).__name__}")
-    if body.batch_shape != ():
-        raise ValueError(f"body: expected a single body, got a batch of shape {body.batch_shape}")
-    c, s = np.cos(motion.angles), np.sin(motion.angles)
-    rotation = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (k, 2, 2)
-    offsets = np.einsum("kij,nj->kni", rotation, body.centres)  # (k, n, 2)
-    normals = np.einsum("kij,nj->kni", rotation, body.normals)
-    centres = offsets + motion.positions[:, None, :]
-    velocities = point_velocities(motion.velocities, motion.angular_velocities, offsets)
-    depths = surface_height - centres[..., 1]
-    lengths = np.broadcast_to(body.lengths, depths.shape)
-    leading = stress_per_depth(normals, velocities, law, two_sided=body.two_sided)[1]
-    shaded = (
-        screened(centres, normals, lengths, velocities) & leading
-        if shadowing
-        else np.zeros_like(leading)
-    )
-    stresses, _ = element_stresses(
-        normals, velocities, depths, law, two_sided=body.two_sided, active=~shaded
-    )
-    force, moment = resultants(stresses, body.areas, offsets)
-    half = body.lengths[:, None] / 2 * np.abs(normals[..., ::-1])  # |tangent| components
-    lowest = np.min(np.where(body.lengths > 0, centres[..., 1] - half[..., 1], np.inf), axis=-1)
-    area = np.sum(body.areas * (depths > 0), axis=-1)
-    return ForceHistory(
-        surface_height - lowest,
-        force,
-        moment,
-        area,
-        leading,
-        shaded,
-        stresses if return_stresses else None,
     )

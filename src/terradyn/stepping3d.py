@@ -414,7 +414,7 @@ def simulate_3d(
     >>> pad = td.geometry3d.disk(diameter=0.1, n_around=32)
     >>> motion = td.kinematics3d.translation_3d(direction=[0, 0, -1], distances=[0.05],
     ...                                         speed=0.01)
-    >>> h = td.simulate3d.simulate_3d(pad, RFT3DLaw(1e6), motion)
+    >>> h = td.stepping3d.simulate_3d(pad, RFT3DLaw(1e6), motion)
     >>> area = 16 * np.sin(2 * np.pi / 32) * 0.05**2         # bottom polygon [m^2]
     >>> round(float(h.force[0, 2] / (0.875760758e6 * area * 0.05)), 9)
     1.0
