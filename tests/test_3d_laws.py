@@ -194,7 +194,7 @@ def test_rft3d_material_json_round_trip(tmp_path):
         name="sand-3d", law=law, citation=law.citation, density=1600.0,
         inertia_coefficient=1.2, cohesion=150.0,
     )  # fmt: skip
-    path = material.save(tmp_path / "sand.json")
+    path = td.materials.save(material, tmp_path / "sand.json")
     back = td.materials.load(path)
     assert back.law.kind == "rft3d"
     assert back.law.scale == pytest.approx(law.scale, rel=1e-15)
@@ -204,7 +204,7 @@ def test_rft3d_material_json_round_trip(tmp_path):
 
 
 def test_old_material_files_still_load(tmp_path):
-    path = td.materials.get("li2013-generic").save(tmp_path / "generic.json")
+    path = td.materials.save(td.materials.get("li2013-generic"), tmp_path / "generic.json")
     back = td.materials.load(path)
     assert back.density is None and back.inertia_coefficient is None and back.cohesion == 0.0
 

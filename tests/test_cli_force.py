@@ -87,7 +87,7 @@ def test_force_with_material_json(capsys, tmp_path):
     import terradyn as td
 
     path = tmp_path / "beads.json"
-    td.materials.get("li2013-generic", zeta=0.33).save(path)
+    td.materials.save(td.materials.get("li2013-generic", zeta=0.33), path)
     out_csv = tmp_path / "f.csv"
     code, _, err = run(
         capsys, "force", "--material", str(path), "--width-cm", "3.8", "-o", str(out_csv)

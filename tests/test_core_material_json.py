@@ -38,7 +38,7 @@ def test_every_preset_round_trips(tmp_path, name, units):
 
 def test_save_method_and_exact_si_round_trip(tmp_path):
     material = td.materials.get("poppy-cp")
-    material.save(tmp_path / "m.json")
+    td.materials.save(material, tmp_path / "m.json")
     data = json.loads((tmp_path / "m.json").read_text())
     assert data["law"] == "fourier2d" and data["units"] == "N/cm^3"
     assert data["coefficients"]["A"]["0,0"] == pytest.approx(0.094, rel=1e-15)  # LIT2 table
@@ -143,7 +143,7 @@ def test_invalid_json_and_missing_file(tmp_path):
 
 def test_failed_write_leaves_the_old_file(tmp_path):
     path = tmp_path / "keep.json"
-    td.materials.get("glass-beads").save(path)
+    td.materials.save(td.materials.get("glass-beads"), path)
     before = path.read_bytes()
     with pytest.raises(ValueError, match=r"units: unknown unit 'furlongs'"):
         write_material(td.materials.get("poppy-lp"), path, units="furlongs")

@@ -9,8 +9,8 @@ import pyarrow.parquet as pq
 import pytest
 
 from terradyn.design import FootpadFamily
-from terradyn.design.findings import classify_shapes, study_findings
-from terradyn.design.study import run_study
+from terradyn.study.findings import classify_shapes, study_findings
+from terradyn.study.runner import run_study
 
 
 @pytest.fixture(scope="module")

@@ -221,7 +221,7 @@ def test_material_json_carries_provenance_and_loads(tmp_path, demo_law):
     )
     fit = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=50, name="demo-fit",
                              date="2026-12-13T00:00:00+00:00")  # fmt: skip
-    path = fit.material.save(tmp_path / "law.json")
+    path = td.materials.save(fit.material, tmp_path / "law.json")
     stored = json.loads(path.read_text())
     provenance = stored["provenance"]
     assert provenance["data_sha256"] == data.sha256

@@ -1,4 +1,8 @@
-"""The :class:`Material`: a stress law with its name, provenance and notes."""
+"""The :class:`Material`: a stress law with its name, provenance and notes.
+
+The value carries no I/O: :func:`terradyn.materials.save` (or
+:func:`terradyn.io.material_json.write_material`) writes it as JSON and
+:func:`terradyn.materials.load` reads it back."""
 
 from __future__ import annotations
 
@@ -112,12 +116,6 @@ class Material:
         every submerged leading element, so the offset acts along each
         element's frictional stress (as in :mod:`terradyn.forces3d`)."""
         return self.cohesion / self.vertical_scale if self.cohesion else 0.0
-
-    def save(self, path):
-        """Write this material as JSON (atomically); see ``docs/model.md``."""
-        from terradyn.io.material_json import write_material
-
-        return write_material(self, path)
 
 
 def _rebuild(cls, values):

@@ -14,11 +14,11 @@ from __future__ import annotations
 from pathlib import Path
 
 from terradyn.conventions import N_PER_CM3
-from terradyn.io.material_json import read_material
+from terradyn.io.material_json import read_material, write_material
 from terradyn.laws.fourier import FourierLaw
 from terradyn.material import Material
 
-__all__ = ["DEMO_POWDER", "LI2013_GENERIC", "describe", "get", "load", "names", "resolve"]
+__all__ = ["DEMO_POWDER", "LI2013_GENERIC", "describe", "get", "load", "names", "resolve", "save"]
 
 #: dimensionless first-order coefficients of the generic law, Li, Zhang and
 #: Goldman (2013) Science 339:1408 (sum of the A/B terms is 1)
@@ -198,3 +198,19 @@ def resolve(material, *, argument="material"):
 def load(path):
     """Read a material JSON file (see :mod:`terradyn.io.material_json`)."""
     return read_material(path)
+
+
+def save(material, path):
+    """Write a material as JSON, atomically (see :mod:`terradyn.io.material_json`).
+
+    Parameters
+    ----------
+    material : Material
+    path : str or path-like
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
+    return write_material(material, path)

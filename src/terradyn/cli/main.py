@@ -14,14 +14,11 @@ import importlib
 import pkgutil
 import sys
 
-from terradyn import __version__
+from terradyn._version import __version__
 from terradyn.cli import commands
+from terradyn.cli.errors import CommandError
 
 __all__ = ["CommandError", "build_parser", "main"]
-
-
-class CommandError(Exception):
-    """A user error found by a command handler; printed as one line."""
 
 
 def build_parser():

@@ -40,22 +40,18 @@ in ``workers`` local processes, or on a Dask distributed cluster
 
 from __future__ import annotations
 
-import concurrent.futures
-import contextlib
-import json
-import multiprocessing
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from filelock import FileLock, Timeout
 from scipy.integrate import trapezoid
 
 from terradyn.design.families import FootpadFamily, enclosed_area
 from terradyn.design.kernel import submersion_of, translation_force_curves
-from terradyn.io.atomic import atomic_path, write_text_atomic
+from terradyn.execution import run_tasks
+from terradyn.io import sweep_store as store_files
 from terradyn.io.material_json import material_to_dict
+from terradyn.io.sweep_store import CURVES_NAME, DEFAULT_CHUNK_SIZE, MANIFEST_NAME, TABLE_NAME
 from terradyn.kinematics import direction_from_intrusion_angle
 from terradyn.material import Material
 
@@ -72,16 +68,6 @@ __all__ = [
 
 #: intrusion angles of the powder study's footpad sweep [deg]
 DEFAULT_GAMMAS_DEG = (20.0, 45.0, 90.0)
-#: file names inside a sweep folder
-MANIFEST_NAME = "manifest.json"
-#: held (an OS file lock, released when the run ends or dies) while a run writes
-LOCK_NAME = ".sweep.lock"
-TABLE_NAME = "sweep.parquet"
-CURVES_NAME = "curves.parquet"
-CHUNK_DIR = "chunks"
-DEFAULT_CHUNK_SIZE = 1024
-_FORMAT = "terradyn-sweep"
-_VERSION = 1
 
 
 @dataclass(frozen=True)
@@ -305,49 +291,9 @@ def _compute(spec, start, stop):
     return columns, curve_columns
 
 
-# ---------------------------------------------------------------- arrow and files
-def _arrow():
-    import pyarrow
-    import pyarrow.parquet
-
-    return pyarrow, pyarrow.parquet
-
-
-def _to_table(columns, metadata=None):
-    pa, _ = _arrow()
-    table = pa.table({name: pa.array(values) for name, values in columns.items()})
-    if metadata is not None:
-        table = table.replace_schema_metadata({"terradyn.sweep": json.dumps(metadata)})
-    return table
-
-
-def _write_parquet(table, path):
-    _, pq = _arrow()
-    with atomic_path(path) as temporary:
-        pq.write_table(table, temporary)
-
-
-def _chunk_ranges(size, chunk_size):
-    starts = range(0, size, chunk_size)
-    return [(i, s, min(size, s + chunk_size)) for i, s in enumerate(starts)]
-
-
-def _chunk_path(directory, index, kind="chunk"):
-    return Path(directory) / CHUNK_DIR / f"{kind}-{index:06d}.parquet"
-
-
-def _normalise(record):
-    return json.loads(json.dumps(record))
-
-
-def _differences(old, new, prefix=""):
-    if isinstance(old, dict) and isinstance(new, dict):
-        keys = sorted(set(old) | set(new))
-        out = []
-        for key in keys:
-            out += _differences(old.get(key), new.get(key), f"{prefix}{key}.")
-        return out
-    return [] if old == new else [prefix.rstrip(".")]
+# ---------------------------------------------------------------- files and runners
+# the sweep folder (manifest, chunks, lock, assembly) is terradyn.io.sweep_store; the
+# process-pool and Dask runner is terradyn.execution
 
 
 def check_folder(spec, output, *, chunk_size=None):
@@ -365,185 +311,26 @@ def check_folder(spec, output, *, chunk_size=None):
         If the folder holds a different sweep, a different chunk size, or
         anything that is not a sweep.
     """
-    return _prepare_folder(Path(output), spec, chunk_size, write=False)
+    return store_files.prepare_folder(
+        Path(output), spec.to_dict(), size=spec.family.size, chunk_size=chunk_size, write=False
+    )
 
 
-def _prepare_folder(directory, spec, chunk_size, *, write=True):
-    """Check or create the sweep folder; returns the chunk size to use."""
-    directory = Path(directory)
-    manifest_path = directory / MANIFEST_NAME
-    record = _normalise(spec.to_dict())
-    if directory.exists() and not directory.is_dir():
-        raise ValueError(f"output: {directory} exists and is not a folder")
-    if manifest_path.exists():
-        try:
-            manifest = json.loads(manifest_path.read_text(encoding="utf-8"))
-        except (OSError, json.JSONDecodeError) as error:
-            raise ValueError(f"output: cannot read {manifest_path}: {error}") from None
-        if not isinstance(manifest, dict) or manifest.get("format") != _FORMAT:
-            raise ValueError(f"output: {manifest_path} is not a terradyn sweep manifest")
-        differs = _differences(manifest.get("sweep"), record)
-        if differs:
-            raise ValueError(
-                f"output: folder {directory} holds a different sweep (differs in "
-                f"{', '.join(differs[:6])}); use another folder or the same parameters"
-            )
-        stored = int(manifest.get("layout", {}).get("chunk_size", 0))
-        if chunk_size is not None and int(chunk_size) != stored:
-            raise ValueError(
-                f"chunk_size: folder {directory} was written with chunk size {stored}, got "
-                f"{chunk_size}; resume with the same chunk size"
-            )
-        return stored
-    if directory.exists() and any(directory.iterdir()):
-        raise ValueError(
-            f"output: folder {directory} is not empty and holds no sweep manifest; "
-            "refusing to write into it"
-        )
-    if not write:
-        return None
-    chunk_size = DEFAULT_CHUNK_SIZE if chunk_size is None else int(chunk_size)
-    manifest = {
-        "format": _FORMAT,
-        "version": _VERSION,
-        "sweep": record,
-        "layout": {
-            "chunk_size": chunk_size,
-            "chunks": len(_chunk_ranges(spec.family.size, chunk_size)),
-            "shapes": spec.family.size,
-        },
-    }
-    # the manifest first: a run killed between the two still leaves a folder it can resume
-    write_text_atomic(manifest_path, json.dumps(manifest, indent=2) + "\n")
-    (directory / CHUNK_DIR).mkdir(parents=True, exist_ok=True)
-    return chunk_size
+def _compute_task(job, start, stop):
+    return _compute(job, start, stop)
 
 
-def _chunk_done(directory, spec, index, start, stop):
-    """True if the chunk file(s) exist and hold exactly the expected rows."""
-    _, pq = _arrow()
-    paths = [_chunk_path(directory, index)]
-    if spec.keep_curves:
-        paths.append(_chunk_path(directory, index, "curves"))
-    expected = (stop - start) * len(spec.gammas)
-    for kind_index, path in enumerate(paths):
-        if not path.exists():
-            return False
-        try:
-            table = pq.read_table(path, columns=["shape"])
-        except Exception:  # an unreadable chunk is recomputed
-            return False
-        rows = expected * (spec.n_depths if kind_index == 1 else 1)
-        shapes = table.column("shape").to_numpy()
-        if table.num_rows != rows or shapes.min() != start or shapes.max() != stop - 1:
-            return False
-    return True
-
-
-def _store_chunk(directory, spec, index, columns, curves):
-    if curves is not None:  # curves first: the chunk file marks the chunk finished
-        _write_parquet(_to_table(curves), _chunk_path(directory, index, "curves"))
-    _write_parquet(_to_table(columns), _chunk_path(directory, index))
-
-
-def _assemble(directory, spec, ranges, name, kind, metadata):
-    """Stream the chunk files, in order, into one Parquet file (atomically)."""
-    _, pq = _arrow()
-    target = Path(directory) / name
-    with atomic_path(target) as temporary:
-        writer = None
-        try:
-            for index, _, _ in ranges:
-                table = pq.read_table(_chunk_path(directory, index, kind))
-                if writer is None:
-                    schema = table.schema.with_metadata({"terradyn.sweep": json.dumps(metadata)})
-                    writer = pq.ParquetWriter(temporary, schema)
-                writer.write_table(table.replace_schema_metadata(schema.metadata))
-        finally:
-            if writer is not None:
-                writer.close()
-    return target
-
-
-def _write_csv(directory, ranges, path):
-    """Stream the chunk files, in order, into one CSV file (atomically), so
-    that memory stays bounded by the chunk size."""
-    import pyarrow.csv
-
-    _, pq = _arrow()
-    with atomic_path(path) as temporary:
-        writer = None
-        try:
-            for index, _, _ in ranges:
-                table = pq.read_table(_chunk_path(directory, index, "chunk"))
-                table = table.replace_schema_metadata(None)
-                if writer is None:
-                    writer = pyarrow.csv.CSVWriter(str(temporary), table.schema)
-                writer.write_table(table)
-        finally:
-            if writer is not None:
-                writer.close()
-
-
-# ---------------------------------------------------------------- runners
 def _run_chunks(spec, todo, store, *, workers, scheduler):
     """Compute the chunks ``todo`` [(index, start, stop)], calling
     ``store(index, columns, curves)`` as each finishes (in this process)."""
-    spec = _job(spec)
-    if scheduler is not None:
-        _run_dask(spec, todo, store, scheduler)
-    elif workers > 1 and len(todo) > 1:
-        method = "fork" if "fork" in multiprocessing.get_all_start_methods() else None
-        context = multiprocessing.get_context(method)
-        with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
-            pending = {}
-            queue = list(todo)
-            limit = 2 * workers  # bounded in-flight results: bounded memory
-            while queue or pending:
-                while queue and len(pending) < limit:
-                    index, start, stop = queue.pop(0)
-                    pending[pool.submit(_compute, spec, start, stop)] = index
-                done, _ = concurrent.futures.wait(
-                    pending, return_when=concurrent.futures.FIRST_COMPLETED
-                )
-                for future in done:
-                    index = pending.pop(future)
-                    store(index, *future.result())
-    else:
-        for index, start, stop in todo:
-            store(index, *_compute(spec, start, stop))
-
-
-def _run_dask(spec, todo, store, scheduler):
-    from distributed import Client, as_completed
-
-    own = not isinstance(scheduler, Client)
-    client = Client(scheduler) if own else scheduler
-    try:
-        nworkers = max(1, len(client.scheduler_info().get("workers", {})))
-        limit = 2 * nworkers
-        queue = list(todo)
-        spec_future = client.scatter(spec, broadcast=True)
-        pending = as_completed()
-        index_of = {}
-
-        def submit():
-            index, start, stop = queue.pop(0)
-            future = client.submit(_compute, spec_future, start, stop, pure=False)
-            index_of[future.key] = index
-            pending.add(future)
-
-        for _ in range(min(limit, len(queue))):
-            submit()
-        for future in pending:
-            columns, curves = future.result()
-            store(index_of.pop(future.key), columns, curves)
-            future.release()
-            if queue:
-                submit()
-    finally:
-        if own:
-            client.close()
+    run_tasks(
+        _compute_task,
+        _job(spec),
+        todo,
+        lambda index, result: store(index, *result),
+        workers=workers,
+        scheduler=scheduler,
+    )
 
 
 def _check_count(value, name, minimum):
@@ -609,69 +396,55 @@ def sweep(
     if output is None:
         return _sweep_in_memory(spec, chunk_size, workers, scheduler, progress)
     directory = Path(output)
-    chunk_size = _prepare_folder(directory, spec, chunk_size)
-    with _folder_lock(directory):
+    chunk_size = store_files.prepare_folder(
+        directory, spec.to_dict(), size=spec.family.size, chunk_size=chunk_size
+    )
+    with store_files.folder_lock(directory):
         return _sweep_into(spec, directory, chunk_size, workers, scheduler, csv, load, progress)
-
-
-@contextlib.contextmanager
-def _folder_lock(directory):
-    """Hold the folder's lock for one run: a second run on the same folder (which
-    would remove the first one's unfinished chunk files as stale) is refused.
-    The lock is the operating system's (``filelock``), so a killed run leaves
-    no stale lock behind."""
-    lock = FileLock(directory / LOCK_NAME, timeout=0)
-    try:
-        lock.acquire()
-    except Timeout:
-        raise ValueError(
-            f"output: folder {directory} is in use by another terradyn run; "
-            "wait for it to finish, or use another folder"
-        ) from None
-    try:
-        yield
-    finally:
-        lock.release()
 
 
 def _sweep_into(spec, directory, chunk_size, workers, scheduler, csv, load, progress):
     """The part of :func:`sweep` that writes into a prepared, locked folder."""
-    ranges = _chunk_ranges(spec.family.size, chunk_size)
-    for stale in (directory / CHUNK_DIR).glob(".*.tmp"):  # left by a killed run
-        with contextlib.suppress(FileNotFoundError):
-            os.remove(stale)
-    todo = [r for r in ranges if not _chunk_done(directory, spec, *r)]
+    ranges = store_files.chunk_ranges(spec.family.size, chunk_size)
+    store_files.remove_stale(directory)  # left by a killed run
+    rows = len(spec.gammas)
+    curve_rows = rows * spec.n_depths if spec.keep_curves else None
+    todo = [
+        r
+        for r in ranges
+        if not store_files.chunk_done(
+            directory, *r, rows_per_shape=rows, curve_rows_per_shape=curve_rows
+        )
+    ]
     finished = len(ranges) - len(todo)
     if progress is not None:
         progress(finished, len(ranges))
     counter = {"done": finished}
 
     def store(index, columns, curves):
-        _store_chunk(directory, spec, index, columns, curves)
+        store_files.store_chunk(directory, index, columns, curves)
         counter["done"] += 1
         if progress is not None:
             progress(counter["done"], len(ranges))
 
     _run_chunks(spec, todo, store, workers=workers, scheduler=scheduler)
-    metadata = {"format": _FORMAT, "version": _VERSION, "sweep": spec.to_dict()}
-    table_path = _assemble(directory, spec, ranges, TABLE_NAME, "chunk", metadata)
+    metadata = store_files.table_metadata(spec.to_dict())
+    table_path = store_files.assemble(directory, ranges, TABLE_NAME, "chunk", metadata)
     if spec.keep_curves:
-        _assemble(directory, spec, ranges, CURVES_NAME, "curves", metadata)
+        store_files.assemble(directory, ranges, CURVES_NAME, "curves", metadata)
     table = curves = None
-    _, pq = _arrow()
     if csv:
-        _write_csv(directory, ranges, directory / "sweep.csv")
+        store_files.write_csv(directory, ranges, directory / store_files.CSV_NAME)
     if load:
-        table = pq.read_table(table_path)
+        table = store_files.read_table(table_path)
     if load and spec.keep_curves:
-        curves = pq.read_table(directory / CURVES_NAME)
+        curves = store_files.read_table(directory / CURVES_NAME)
     return SweepResult(spec, table, curves, directory, len(ranges), len(todo), finished)
 
 
 def _sweep_in_memory(spec, chunk_size, workers, scheduler, progress):
-    pa, _ = _arrow()
     chunk_size = DEFAULT_CHUNK_SIZE if chunk_size is None else chunk_size
-    ranges = _chunk_ranges(spec.family.size, chunk_size)
+    ranges = store_files.chunk_ranges(spec.family.size, chunk_size)
     parts = {}
 
     def store(index, columns, curves):
@@ -680,11 +453,10 @@ def _sweep_in_memory(spec, chunk_size, workers, scheduler, progress):
             progress(len(parts), len(ranges))
 
     _run_chunks(spec, ranges, store, workers=workers, scheduler=scheduler)
-    metadata = {"format": _FORMAT, "version": _VERSION, "sweep": spec.to_dict()}
+    metadata = store_files.table_metadata(spec.to_dict())
     order = sorted(parts)
-    table = pa.concat_tables([_to_table(parts[i][0]) for i in order])
-    table = table.replace_schema_metadata({"terradyn.sweep": json.dumps(metadata)})
+    table = store_files.concat_tables([parts[i][0] for i in order], metadata)
     curves = None
     if spec.keep_curves:
-        curves = pa.concat_tables([_to_table(parts[i][1]) for i in order])
+        curves = store_files.concat_tables([parts[i][1] for i in order])
     return SweepResult(spec, table, curves, None, len(ranges), len(ranges), 0)

@@ -32,6 +32,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from terradyn._version import __version__
 from terradyn.conventions import N_PER_CM3
 from terradyn.fitting.cohesion import fit_cohesion
 from terradyn.fitting.table import AlphaTable
@@ -44,9 +45,7 @@ _RANK_TOLERANCE = 1e-9
 
 
 def _version():
-    import terradyn
-
-    return terradyn.__version__
+    return __version__
 
 
 def undetermined_terms(terms, attack_angle, intrusion_angle):
@@ -94,7 +93,7 @@ class FitResult:
     Attributes
     ----------
     material : Material
-        The fitted law with its provenance; ``material.save(path)`` writes
+        The fitted law with its provenance; ``terradyn.materials.save(material, path)`` writes
         the JSON that ``terradyn force`` reads.
     terms : tuple of str
     coefficients, standard_errors : Mapping of str to float

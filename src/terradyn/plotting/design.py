@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from terradyn.design.extremes import column, gamma_rows, pareto_front
-
 __all__ = [
     "plot_force_depth",
     "plot_force_vs_area",
@@ -152,29 +150,43 @@ def plot_force_depth(curves, *, gamma):
     return fig
 
 
-def plot_force_vs_area(table, family, *, gammas_deg, k=3, force="fz_N", ylabel="Fz at 5 cm [N]"):
-    """Force against contact area per angle; extremes marked and drawn, Pareto front."""
+def plot_force_vs_area(
+    columns, family, *, rows, fronts, k=3, force="fz_N", ylabel="Fz at 5 cm [N]"
+):
+    """Force against contact area per angle; extremes marked and drawn, Pareto front.
+
+    Parameters
+    ----------
+    columns : mapping
+        Columns of the sweep table as arrays: ``"shape"``, ``"area_m2"`` and ``force``.
+    family : FootpadFamily
+        The family the shape indices refer to (for the drawings).
+    rows : mapping
+        Intrusion angle [deg] -> indices of that angle's rows, in plotting order.
+    fronts : mapping
+        Intrusion angle [deg] -> indices of the rows on the Pareto front.
+    """
     plt = _pyplot()
-    count = len(gammas_deg)
+    count = len(rows)
     fig = plt.figure(figsize=(4.2 * count, 6.2))
     grid = fig.add_gridspec(3, count * k, height_ratios=[1, 4, 1], hspace=0.5)
-    area, values = column(table, "area_m2") * 1e4, column(table, force)
-    shapes = column(table, "shape")
-    for g_index, gamma_deg in enumerate(gammas_deg):
-        rows = gamma_rows(table, gamma_deg)
+    area, values = np.asarray(columns["area_m2"]) * 1e4, np.asarray(columns[force])
+    shapes = np.asarray(columns["shape"])
+    for g_index, (gamma_deg, rows_at) in enumerate(rows.items()):
+        rows_at = np.asarray(rows_at)
         ax = fig.add_subplot(grid[1, g_index * k : (g_index + 1) * k])
         ax.scatter(
-            area[rows],
-            values[rows],
+            area[rows_at],
+            values[rows_at],
             s=3,
             color=_COLOURS[g_index % 6],
             alpha=0.35,
             lw=0,
             rasterized=True,
         )
-        front = pareto_front(table, gamma_deg=gamma_deg, force=force)
+        front = np.asarray(fronts[gamma_deg])
         ax.plot(area[front], values[front], color="k", lw=0.8, label="Pareto front")
-        order = rows[np.argsort(values[rows])]
+        order = rows_at[np.argsort(values[rows_at])]
         finite = order[np.isfinite(values[order])]
         top, bottom = finite[::-1][:k], finite[:k]
         ax.scatter(
@@ -207,17 +219,22 @@ def plot_force_vs_area(table, family, *, gammas_deg, k=3, force="fz_N", ylabel="
     return fig
 
 
-def plot_stress_vs_area(table, *, gammas_deg, k=3):
-    """Stress (Fz / area) against contact area, all angles, extremes marked."""
+def plot_stress_vs_area(columns, *, rows, k=3):
+    """Stress (Fz / area) against contact area, all angles, extremes marked.
+
+    ``columns`` holds ``"area_m2"`` and ``"stress_Pa"`` as arrays; ``rows`` maps
+    each intrusion angle [deg] to the indices of its rows.
+    """
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.0, 4.2))
-    area, stress = column(table, "area_m2") * 1e4, column(table, "stress_Pa") / 1e3
-    for g_index, gamma_deg in enumerate(gammas_deg):
-        rows = gamma_rows(table, gamma_deg)
+    area = np.asarray(columns["area_m2"]) * 1e4
+    stress = np.asarray(columns["stress_Pa"]) / 1e3
+    for g_index, (gamma_deg, rows_at) in enumerate(rows.items()):
+        rows_at = np.asarray(rows_at)
         colour = _COLOURS[g_index % 6]
         ax.scatter(
-            area[rows],
-            stress[rows],
+            area[rows_at],
+            stress[rows_at],
             s=3,
             color=colour,
             alpha=0.35,
@@ -225,7 +242,7 @@ def plot_stress_vs_area(table, *, gammas_deg, k=3):
             rasterized=True,
             label=f"gamma = {gamma_deg:g} deg",
         )
-        order = rows[np.argsort(stress[rows])]
+        order = rows_at[np.argsort(stress[rows_at])]
         order = order[np.isfinite(stress[order])]
         for chosen, style in ((order[::-1][:k], "-"), (order[:k], "--")):
             ax.scatter(
@@ -244,8 +261,13 @@ def plot_stress_vs_area(table, *, gammas_deg, k=3):
     return fig
 
 
-def plot_gallery(table, family, *, gammas_deg, k=3):
-    """Best and worst shapes by force and by stress at every angle."""
+def plot_gallery(columns, family, *, rows, k=3):
+    """Best and worst shapes by force and by stress at every angle.
+
+    ``columns`` holds ``"shape"``, ``"fz_N"`` and ``"stress_Pa"`` as arrays;
+    ``rows`` maps each intrusion angle [deg] to the indices of its rows.
+    """
+    gammas_deg = list(rows)
     plt = _pyplot()
     kinds = (
         ("fz_N", True, "most force"),
@@ -257,12 +279,12 @@ def plot_gallery(table, family, *, gammas_deg, k=3):
         len(kinds), len(gammas_deg) * k, figsize=(1.6 * len(gammas_deg) * k, 1.25 * len(kinds))
     )
     axes = np.atleast_2d(axes)
-    shapes = column(table, "shape")
+    shapes = np.asarray(columns["shape"])
     for r, (name, best, label) in enumerate(kinds):
-        values = column(table, name)
+        values = np.asarray(columns[name])
         for g_index, gamma_deg in enumerate(gammas_deg):
-            rows = gamma_rows(table, gamma_deg)
-            order = rows[np.argsort(values[rows])]
+            rows_at = np.asarray(rows[gamma_deg])
+            order = rows_at[np.argsort(values[rows_at])]
             order = order[np.isfinite(values[order])]
             chosen = order[::-1][:k] if best else order[:k]
             for j in range(k):
@@ -281,16 +303,26 @@ def plot_gallery(table, family, *, gammas_deg, k=3):
     return fig
 
 
-def plot_material_comparison(table, other, *, gammas_deg, names):
-    """Fz of every shape under one law against another, per angle."""
+def plot_material_comparison(pairs, *, names):
+    """Fz of every shape under one law against another, per angle.
+
+    ``pairs`` maps each intrusion angle [deg] to ``(fz_first, fz_second)`` [N],
+    the same shapes in the same order under the two laws ``names``.
+    """
     plt = _pyplot()
-    fig, axes = plt.subplots(1, len(gammas_deg), figsize=(3.6 * len(gammas_deg), 3.4))
+    fig, axes = plt.subplots(1, len(pairs), figsize=(3.6 * len(pairs), 3.4))
     axes = np.atleast_1d(axes)
-    a, b = column(table, "fz_N"), column(other, "fz_N")
-    for g_index, gamma_deg in enumerate(gammas_deg):
+    for g_index, (gamma_deg, (a, b)) in enumerate(pairs.items()):
         ax = axes[g_index]
-        ra, rb = gamma_rows(table, gamma_deg), gamma_rows(other, gamma_deg)
-        ax.scatter(b[rb], a[ra], s=3, color=_COLOURS[g_index % 6], alpha=0.4, lw=0, rasterized=True)
+        ax.scatter(
+            np.asarray(b),
+            np.asarray(a),
+            s=3,
+            color=_COLOURS[g_index % 6],
+            alpha=0.4,
+            lw=0,
+            rasterized=True,
+        )
         ax.set_xlabel(f"Fz, {names[1]} [N]")
         if g_index == 0:
             ax.set_ylabel(f"Fz, {names[0]} [N]")

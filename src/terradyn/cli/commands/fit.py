@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from terradyn import experiments, fitting
+from terradyn import experiments, fitting, materials
 from terradyn.cli.lawarg import report_folder
 from terradyn.conventions import CM, N_PER_CM3
 from terradyn.fitting.processing import DEFAULT_DEPTH_WINDOW, DEFAULT_STEADY_FRACTION
@@ -147,8 +147,8 @@ def run(args):
     if args.report:
         with report_folder(args.report) as folder:
             _write_report(folder, data, table, fit, settings)
-            fit.material.save(output)
+            materials.save(fit.material, output)
     else:
-        fit.material.save(output)
+        materials.save(fit.material, output)
     print(_summary(fit))
     print(f"wrote {output}" + (f" and report {args.report}" if args.report else ""))

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from terradyn import geometry, materials
-from terradyn.cli.main import CommandError
+from terradyn.cli.errors import CommandError
 from terradyn.conventions import CM
 from terradyn.io.atomic import write_text_atomic
 from terradyn.io.shapes import read_points

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from terradyn import geometry, geometry3d, materials
-from terradyn.cli.main import CommandError
+from terradyn.cli.errors import CommandError
 from terradyn.conventions import CM
 from terradyn.dynamics import LanderLeg, touchdown
 from terradyn.gravity import surface_gravity

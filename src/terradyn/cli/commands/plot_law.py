@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from terradyn import materials
-from terradyn.cli.main import CommandError
+from terradyn.cli.errors import CommandError
 
 
 def register(subparsers):

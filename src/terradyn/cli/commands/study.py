@@ -43,7 +43,7 @@ def register(subparsers):
 
 
 def run(args):
-    from terradyn.design.study import run_study
+    from terradyn.study.runner import run_study
 
     bars = {}
 

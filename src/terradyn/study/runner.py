@@ -25,13 +25,13 @@ from pathlib import Path
 
 import numpy as np
 
-from terradyn.design.extremes import column, gamma_rows
+from terradyn.design.extremes import column, gamma_rows, pareto_front
 from terradyn.design.families import FootpadFamily, default_family
-from terradyn.design.findings import classify_shapes, study_findings
 from terradyn.design.optimize import optimize
-from terradyn.design.report import Block, angle_blocks, render_html, render_markdown
 from terradyn.design.sweep import DEFAULT_GAMMAS_DEG, SweepSpec, check_folder, sweep
 from terradyn.io.atomic import write_text_atomic
+from terradyn.study.findings import classify_shapes, study_findings
+from terradyn.study.report import Block, angle_blocks, render_html, render_markdown
 
 __all__ = ["StudyResult", "run_study"]
 
@@ -236,19 +236,28 @@ def run_study(
         figures_module.plot_intrusion(family, samples[-1], gamma=curve_gamma, max_depth=max_depth),
     )
     save("force_depth", figures_module.plot_force_depth(curves, gamma=curve_gamma))
+    # the figures take plain arrays: plotting sits below the study and knows no table
+    columns = {name: column(table, name) for name in ("shape", "area_m2", "fz_N", "stress_Pa")}
+    rows = {gamma_deg: gamma_rows(table, gamma_deg) for gamma_deg in gammas_list}
+    fronts = {
+        gamma_deg: pareto_front(table, gamma_deg=gamma_deg, force="fz_N")
+        for gamma_deg in gammas_list
+    }
+    other_fz = column(other_table, "fz_N")
+    pairs = {
+        gamma_deg: (columns["fz_N"][rows[gamma_deg]], other_fz[gamma_rows(other_table, gamma_deg)])
+        for gamma_deg in gammas_list
+    }
     save(
         "force_vs_area",
-        figures_module.plot_force_vs_area(table, family, gammas_deg=gammas_list, k=k),
+        figures_module.plot_force_vs_area(columns, family, rows=rows, fronts=fronts, k=k),
     )
-    save("stress_vs_area", figures_module.plot_stress_vs_area(table, gammas_deg=gammas_list, k=k))
-    save("gallery", figures_module.plot_gallery(table, family, gammas_deg=gammas_list, k=k))
+    save("stress_vs_area", figures_module.plot_stress_vs_area(columns, rows=rows, k=k))
+    save("gallery", figures_module.plot_gallery(columns, family, rows=rows, k=k))
     save(
         "materials",
         figures_module.plot_material_comparison(
-            table,
-            other_table,
-            gammas_deg=gammas_list,
-            names=(main_material.name, other_material.name),
+            pairs, names=(main_material.name, other_material.name)
         ),
     )
     timings["figures_s"] = time.perf_counter() - start

@@ -2,7 +2,7 @@
 self-contained HTML page (figures embedded as base64 PNG).
 
 Every number and every statement in the blocks comes from the sweep tables
-(via :mod:`terradyn.design.findings`), never from hand-written text; the
+(via :mod:`terradyn.study.findings`), never from hand-written text; the
 text around them only names what is shown.
 """
 
@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from terradyn.design.extremes import column
-from terradyn.design.findings import classify_shapes, summarize_angle
+from terradyn.study.findings import classify_shapes, summarize_angle
 
 __all__ = ["Block", "angle_blocks", "render_html", "render_markdown"]
 
