@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["positive", "readonly"]
+__all__ = ["check_choice", "positive", "readonly"]
 
 
 def readonly(values, *, dtype=float):
@@ -51,3 +51,53 @@ def positive(value, name, *, unit="", allow_zero=False):
         expected = "a finite value >= 0" if allow_zero else "a positive finite value"
         raise ValueError(f"{name}: expected {expected}{bracket}, got {number}")
     return number
+
+
+def check_choice(value, choices, name, *, what=None, where="", error=ValueError):
+    """``value`` if it is one of ``choices``; otherwise the one "expected one of"
+    error of the package.
+
+    Parameters
+    ----------
+    value : object
+        What the caller passed.
+    choices : iterable
+        The valid values, listed in the message in their order.
+    name : str
+        Argument (or field, column) name for the message.
+    what : str, optional
+        What the value is ("unit", "law", ...): the message then reads
+        ``"<name>: unknown <what> <value>; expected one of [...]"`` instead of
+        ``"<name>: expected one of [...], got <value>"``.
+    where : str, optional
+        Prefix naming the place, e.g. ``"file.csv:3"`` (``"<where>: "`` is put first).
+    error : type, optional
+        The exception class (a ValueError subclass for a file error).
+
+    Raises
+    ------
+    ValueError
+        (or ``error``) if ``value`` is not one of ``choices``.
+
+    Examples
+    --------
+    >>> check_choice("pchip", ("cubic", "pchip"), "method")
+    'pchip'
+    >>> check_choice("linear", ("cubic", "pchip"), "method")
+    Traceback (most recent call last):
+    ...
+    ValueError: method: expected one of ['cubic', 'pchip'], got 'linear'
+    """
+    choices = list(choices)
+    try:
+        found = value in choices
+    except (TypeError, ValueError):  # e.g. an array: compares element-wise
+        found = False
+    if found:
+        return value
+    prefix = f"{where}: " if where else ""
+    if what is None:
+        message = f"{name}: expected one of {choices}, got {value!r}"
+    else:
+        message = f"{name}: unknown {what} {value!r}; expected one of {choices}"
+    raise error(prefix + message)

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from terradyn.checks import check_choice
 from terradyn.conventions import N_PER_CM3
 from terradyn.io.material_json import read_material, write_material
 from terradyn.laws.fourier import FourierLaw
@@ -149,8 +150,7 @@ def get(name, *, zeta=None):
     >>> round(m.vertical_scale / 1e6, 6)
     0.33
     """
-    if name not in _PRESETS:
-        raise ValueError(f"material: unknown name {name!r}; expected one of {list(_PRESETS)}")
+    check_choice(name, _PRESETS, "material", what="name")
     factory = _PRESETS[name][0]
     if zeta is None:
         return factory()

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution
 
+from terradyn.checks import check_choice
 from terradyn.design.families import FootpadFamily
 from terradyn.design.kernel import submersion_of, translation_force_curves
 from terradyn.kinematics import direction_from_intrusion_angle
@@ -117,8 +118,7 @@ def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, 
     area : numpy.ndarray, shape (B,)
         Contact area (bottom curve below the surface at the final depth) [m^2].
     """
-    if metric not in METRICS:
-        raise ValueError(f"metric: expected one of {list(METRICS)}, got {metric!r}")
+    check_choice(metric, METRICS, "metric")
     body = family.elements_from_depths(free_depths)
     depths = np.linspace(0.0, float(max_depth), int(n_depths))
     bottom = np.arange(body.count) < family.n_elements
@@ -193,8 +193,7 @@ def optimize(
     """
     if not isinstance(family, FootpadFamily):
         raise TypeError(f"family: expected a FootpadFamily, got {type(family).__name__}")
-    if metric not in METRICS:
-        raise ValueError(f"metric: expected one of {list(METRICS)}, got {metric!r}")
+    check_choice(metric, METRICS, "metric")
     gammas = tuple(float(g) for g in np.atleast_1d(np.asarray(gammas, dtype=float)))
     if not gammas or any(not np.isfinite(g) or abs(g) > np.pi / 2 + 1e-12 for g in gammas):
         raise ValueError(

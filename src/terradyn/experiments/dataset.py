@@ -16,6 +16,8 @@ from types import MappingProxyType
 
 import numpy as np
 
+from terradyn.checks import check_choice
+
 __all__ = ["KINDS", "ExperimentDataset", "Trial", "grid_key"]
 
 #: the kinds of trial a manifest may name
@@ -94,8 +96,7 @@ class Trial:
     dropped_lines: tuple[int, ...] = ()
 
     def __post_init__(self):
-        if self.kind not in KINDS:
-            raise ValueError(f"kind: expected one of {list(KINDS)}, got {self.kind!r}")
+        check_choice(self.kind, KINDS, "kind")
         time = _readonly(self.time)
         force = _readonly(self.force)
         if time.ndim != 1 or force.shape != (time.size, 2):

@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from terradyn.checks import check_choice
 from terradyn.experiments.dataset import KINDS, ExperimentDataset, Trial, grid_key
 from terradyn.experiments.units import (
     FORCE_UNITS,
@@ -43,9 +44,12 @@ class DroppedRowsWarning(UserWarning):
     """Rows with missing values were dropped; the message lists file and lines."""
 
 
+def _where(path, line):
+    return f"{path}:{line}" if line is not None else f"{path}"
+
+
 def _fail(path, line, message):
-    where = f"{path}:{line}" if line is not None else f"{path}"
-    raise ExperimentFileError(f"{where}: {message}")
+    raise ExperimentFileError(f"{_where(path, line)}: {message}")
 
 
 def _numbered_rows(path):
@@ -97,12 +101,10 @@ def _unit_columns(path, line, header, quantity, units, *, required):
             )
         return None, None
     index, unit = found[0]
-    if unit not in units:
-        _fail(
-            path,
-            line,
-            f"column {header[index]!r}: unknown unit {unit!r}; expected one of {list(units)}",
-        )
+    check_choice(
+        unit, units, f"column {header[index]!r}", what="unit", where=_where(path, line),
+        error=ExperimentFileError,
+    )  # fmt: skip
     return index, units[unit]
 
 
@@ -159,8 +161,10 @@ def _read_manifest(folder):
             return None if value is None else value * scale
 
         kind = text("kind")
-        if kind not in KINDS:
-            _fail(path, line, f"column 'kind': unknown kind {kind!r}; expected one of {KINDS}")
+        check_choice(
+            kind, KINDS, "column 'kind'", what="kind", where=_where(path, line),
+            error=ExperimentFileError,
+        )  # fmt: skip
         trial_id = text("trial_id")
         if not trial_id:
             _fail(path, line, "column 'trial_id': missing value")
@@ -429,8 +433,7 @@ def read(folder, *, nan="drop"):
     FileNotFoundError
         If the folder, manifest or a trial file does not exist.
     """
-    if nan not in NAN_POLICIES:
-        raise ValueError(f"nan: expected one of {list(NAN_POLICIES)}, got {nan!r}")
+    check_choice(nan, NAN_POLICIES, "nan")
     folder = Path(folder)
     if not folder.is_dir():
         raise FileNotFoundError(f"dataset folder {folder} does not exist")

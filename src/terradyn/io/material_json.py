@@ -30,6 +30,7 @@ import json
 import math
 from pathlib import Path
 
+from terradyn.checks import check_choice
 from terradyn.io.atomic import write_text_atomic
 from terradyn.laws import LAW_KINDS
 from terradyn.material import EARTH_GRAVITY, Material
@@ -90,14 +91,15 @@ def material_from_dict(data, *, source="material"):
     if data.get("version", 1) != 1:
         _fail(source, f"field 'version': this terradyn reads version 1, got {data['version']!r}")
     law_kind = data.get("law")
-    if law_kind not in LAW_KINDS:
-        _fail(source, f"field 'law': unknown law {law_kind!r}; expected one of {sorted(LAW_KINDS)}")
+    check_choice(
+        law_kind, sorted(LAW_KINDS), "field 'law'", what="law", where=source,
+        error=MaterialFileError,
+    )  # fmt: skip
     units = data.get("units")
-    if units not in STRESS_GRADIENT_UNITS:
-        _fail(
-            source,
-            f"field 'units': unknown unit {units!r}; expected one of {list(STRESS_GRADIENT_UNITS)}",
-        )
+    check_choice(
+        units, STRESS_GRADIENT_UNITS, "field 'units'", what="unit", where=source,
+        error=MaterialFileError,
+    )  # fmt: skip
     name = data.get("name")
     if not isinstance(name, str) or not name:
         _fail(source, "field 'name': missing or not a non-empty string")
@@ -153,10 +155,7 @@ def material_from_dict(data, *, source="material"):
 
 def material_to_dict(material, *, units="N/cm^3"):
     """The JSON structure of a material, coefficients in ``units``."""
-    if units not in STRESS_GRADIENT_UNITS:
-        raise ValueError(
-            f"units: unknown unit {units!r}; expected one of {list(STRESS_GRADIENT_UNITS)}"
-        )
+    check_choice(units, STRESS_GRADIENT_UNITS, "units", what="unit")
     data = {
         "format": "terradyn-material",
         "version": 1,

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from terradyn.checks import check_choice
 from terradyn.geometry3d.mesh import from_triangles
 
 __all__ = ["LENGTH_UNITS", "read_mesh", "read_mesh_arrays"]
@@ -40,8 +41,7 @@ def read_mesh_arrays(path, *, length_unit="m"):
     ------
     FileNotFoundError, ValueError, ImportError
     """
-    if length_unit not in LENGTH_UNITS:
-        raise ValueError(f"length_unit: expected one of {list(LENGTH_UNITS)}, got {length_unit!r}")
+    check_choice(length_unit, LENGTH_UNITS, "length_unit")
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"mesh file {path} does not exist")
