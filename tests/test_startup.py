@@ -51,3 +51,59 @@ def test_unknown_attribute_names_the_module():
         "except AttributeError as error:\n    print('error', error)\n"
     )
     assert _run(code)["error"] == "module 'terradyn' has no attribute 'no_such_thing'"
+
+
+def test_help_imports_no_command_module_and_nothing_heavy():
+    code = (
+        "import contextlib, io, sys\n"
+        "from terradyn.cli.main import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()) as out:\n"
+        "    try:\n        main(['--help'])\n"
+        "    except SystemExit:\n        pass\n"
+        "prefix = 'terradyn.cli.commands.'\n"
+        "print('commands', sorted(m for m in sys.modules if m.startswith(prefix)))\n"
+        "print('heavy', sorted(m for m in ('numba', 'scipy', 'matplotlib') if m in sys.modules))\n"
+        "text = out.getvalue()\n"
+        "print('listed', 'simulate-experiment' in text and 'validate' in text)\n"
+    )
+    lines = _run(code)
+    assert lines["commands"] == "[]"
+    assert lines["heavy"] == "[]"
+    assert lines["listed"] == "True"
+
+
+def test_a_run_imports_only_its_command_module():
+    code = (
+        "import contextlib, io, sys\n"
+        "from terradyn.cli.main import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    code = main(['materials'])\n"
+        "print('code', code)\n"
+        "prefix = 'terradyn.cli.commands.'\n"
+        "print('commands', sorted(m for m in sys.modules if m.startswith(prefix)))\n"
+    )
+    lines = _run(code)
+    assert lines["code"] == "0"
+    assert lines["commands"] == "['terradyn.cli.commands.materials']"
+
+
+def test_the_command_table_matches_what_the_modules_register():
+    import argparse
+    import importlib
+
+    from terradyn.cli import commands
+    from terradyn.cli.main import build_parser
+
+    parser = build_parser()
+    (subparsers,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    registered = {action.dest: action.help for action in subparsers._choices_actions}
+    assert registered == {name: line for name, (_, line) in commands.COMMANDS.items()}
+    for name, (module_name, _) in commands.COMMANDS.items():
+        module = importlib.import_module(f"terradyn.cli.commands.{module_name}")
+        assert hasattr(module, "register"), name
+    modules = {
+        path.stem
+        for path in Path(commands.__file__).parent.glob("*.py")
+        if not path.stem.startswith("_")
+    }
+    assert modules == {module_name for module_name, _ in commands.COMMANDS.values()}
