@@ -13,7 +13,7 @@ from terradyn.geometry import Elements, concatenate, cone, disk, extrude, solid_
 from terradyn.kinematics import Motion, translation
 from terradyn.laws import ProjectedLaw, RFT3DLaw
 from terradyn.laws.rft3d import local_alpha
-from terradyn.simulate3d import InertiaWarning, simulate_3d
+from terradyn.stepping3d import InertiaWarning, simulate_3d
 
 GENERIC = td.materials.get("li2013-generic")
 SLOW = 0.01  # m/s: Froude number far below 1.5 for these bodies

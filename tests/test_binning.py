@@ -20,8 +20,8 @@ from terradyn.kinematics import translation
 from terradyn.laws import RFT3DLaw
 from terradyn.laws.projection import ProjectedLaw
 from terradyn.shadowing import screened
-from terradyn.simulate import translation_forces
-from terradyn.simulate3d import InertiaWarning, simulate_3d
+from terradyn.stepping3d import InertiaWarning, simulate_3d
+from terradyn.translation import translation_forces
 from terradyn.translation3d import force_vs_depth_3d, translation_forces_3d
 
 # ----------------------------------------------------------------------------- binning

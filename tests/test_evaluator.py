@@ -11,8 +11,8 @@ from terradyn.evaluator import Evaluator
 from terradyn.geometry import Elements, disk, plate, solid_box, sphere
 from terradyn.kinematics import Motion
 from terradyn.laws import ProjectedLaw, RFT3DLaw
-from terradyn.simulate import simulate
-from terradyn.simulate3d import simulate_3d
+from terradyn.stepping import simulate
+from terradyn.stepping3d import simulate_3d
 
 RELATIVE = 1e-12
 LI = td.materials.get("li2013-generic")
@@ -65,14 +65,14 @@ def _check_3d(body, material, *, inertia=False, moment_point=None, surface_heigh
     return evaluator
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.simulate3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
 def test_sphere_with_cohesion_and_inertia_equals_simulate_3d():
     body = sphere(radius=0.05, n_around=24, n_rings=12)
     evaluator = _check_3d(body, _rft_material(), inertia=True, moment_point=[0.01, -0.02, 0.03])
     assert evaluator.compiled
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.simulate3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
 def test_tilted_box_with_cohesion_and_inertia_equals_simulate_3d():
     tilt = Rotation.from_euler("xyz", [0.3, -0.4, 0.2])
     body = solid_box(length=0.08, width=0.05, height=0.03).transformed(
@@ -82,7 +82,7 @@ def test_tilted_box_with_cohesion_and_inertia_equals_simulate_3d():
     _check_3d(body, _rft_material(), inertia=False, surface_height=0.01, seed=2)
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.simulate3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
 def test_open_disk_equals_simulate_3d():
     pad = disk(diameter=0.1, thickness=0.01, n_around=24)
     shell = Elements(pad.centres, pad.normals, pad.areas, closed=False)
@@ -95,7 +95,7 @@ def test_open_disk_equals_simulate_3d():
     assert not np.allclose(open_force, closed_force)
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.simulate3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
 @pytest.mark.parametrize("closed", [True, False])
 def test_projected_law_equals_simulate_3d(closed):
     body = sphere(radius=0.04, n_around=16, n_rings=8)
@@ -172,7 +172,7 @@ def test_2d_moment_point_moves_with_the_body():
     assert abs(moment_p - expected) <= RELATIVE * np.abs(force).max()
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.simulate3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
 @pytest.mark.parametrize(
     "material",
     [_rft_material(), td.Material("li-dense", LI.law, density=1400.0, inertia_coefficient=1.0)],

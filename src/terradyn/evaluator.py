@@ -13,13 +13,13 @@ object on the path.
 Physics: the rules of the core, to rounding.
 
 * 3D, the 3D-RFT law (:class:`~terradyn.laws.RFT3DLaw`): the rules of the
-  compiled kernel of :func:`terradyn.simulate3d.simulate_3d`: a face of a
+  compiled kernel of :func:`terradyn.stepping3d.simulate_3d`: a face of a
   closed body leads when ``n . v > PARALLEL_TOLERANCE |v|``, an open shell
   meets the medium with the side facing its motion, depth is ``surface_height
   - z`` of the centroid and only submerged faces carry stress, a cohesive
   offset acts as the extra depth ``cohesion / vertical_scale``, and with
   ``inertia=True`` the dynamic-RFT term ``-lambda rho (n . v)^2 n`` is added
-  (parameters from :func:`terradyn.simulate3d.medium_parameters`).  The law
+  (parameters from :func:`terradyn.stepping3d.medium_parameters`).  The law
   itself is :func:`terradyn.laws.rft3d.rft3d_stress`, called per element.
 * 3D, any other law (a 2D law through the Treers projection,
   :class:`~terradyn.laws.ProjectedLaw`, ...): the same element rules, compiled,
@@ -65,7 +65,7 @@ from terradyn.forces3d import vertical_scale
 from terradyn.jit import compiled
 from terradyn.laws.fourier import first_order_alpha
 from terradyn.laws.rft3d import RFT3DLaw, rft3d_stress
-from terradyn.simulate3d import medium_parameters
+from terradyn.stepping3d import medium_parameters
 
 __all__ = ["Evaluator"]
 
@@ -95,7 +95,7 @@ def _not_finite(values):
 @compiled
 def _leads_3d(dot, speed2, closed):
     """The 3D leading test of :mod:`terradyn.forces3d` (as in
-    ``simulate3d._rigid_rft3d_steps``): ``n . v > PARALLEL_TOLERANCE |v|`` on
+    ``stepping3d._rigid_rft3d_steps``): ``n . v > PARALLEL_TOLERANCE |v|`` on
     squares for a closed body, any motion for an open shell; at rest
     (``|v|^2 = 0``, also by underflow) nothing leads."""
     if closed:
@@ -116,7 +116,7 @@ def _facing(nx, ny, nz, dot, closed):
 def _rft3d_pose(body, m, position, velocity, omega, coefficients, parameters, height):
     """Force and moment of one pose under 3D-RFT: ``(fx, fy, fz, mx, my, mz)``.
 
-    The per-element rules of ``simulate3d._rigid_rft3d_steps``, tested
+    The per-element rules of ``stepping3d._rigid_rft3d_steps``, tested
     cheapest first (submerged, then leading).  ``parameters`` = (surface
     friction or -1, closed, extra depth [m], lambda rho [kg/m^3], rest speed
     [m/s], moment point (3) [m]): one array, so that a call unboxes few
@@ -474,7 +474,7 @@ class Evaluator:
         the closedness ``closed`` are read; the
         arrays are copied once, so later changes to them are not seen.
     material : Material or stress law
-        3D: anything :func:`terradyn.simulate3d.medium_parameters` accepts
+        3D: anything :func:`terradyn.stepping3d.medium_parameters` accepts
         (a 3D law, a 2D law through the Treers projection, or a Material,
         which also supplies cohesion, density and inertia coefficient).
         2D: a Material or law with ``alpha``.
@@ -828,7 +828,7 @@ class Evaluator:
 
     def _numpy_3d(self, matrices, positions, velocities, omegas, heights):
         """Compiled element states, then the law's ``stress_per_depth`` on the
-        leading submerged subset (as ``simulate3d._Screen``)."""
+        leading submerged subset (as ``stepping3d._Screen``)."""
         size, n = matrices.shape[0], self.count
         states = np.empty((size, n, 13))
         _states_3d(

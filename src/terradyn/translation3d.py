@@ -25,7 +25,7 @@ lowest corner when the body carries its corners (else its lowest face
 centroid), so that at depth 0 the body just touches the surface.  A face is
 submerged when its centroid is below the surface: ``depth > h``, with ``h``
 the height of its centroid above the lowest point.  This equals
-:func:`terradyn.simulate3d.simulate_3d` of
+:func:`terradyn.stepping3d.simulate_3d` of
 :func:`terradyn.kinematics.translation` started with the lowest point
 on the surface, to rounding (``tests/test_binning.py``).
 
@@ -41,7 +41,7 @@ from terradyn.binning import binned_sums
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.forces3d import vertical_scale
 from terradyn.geometry.elements import Elements
-from terradyn.simulate3d import ForceHistory3D, _warn_froude, medium_parameters
+from terradyn.stepping3d import ForceHistory3D, _warn_froude, medium_parameters
 
 __all__ = ["force_vs_depth_3d", "translation_forces_3d"]
 
@@ -69,7 +69,7 @@ def translation_forces_3d(
         A 3D body (``dimension == 3``).
         Batch shape ``(...)``, ``n`` faces per body (zero area: padding).
     law : Material, 3D law or 2D law
-        Through :func:`terradyn.simulate3d.medium_parameters`: a 2D law is
+        Through :func:`terradyn.stepping3d.medium_parameters`: a 2D law is
         projected (Treers et al. 2021), a Material adds its cohesion [Pa]
         (and its density and inertia coefficient when ``inertia``).
     direction : numpy.ndarray, shape (3,)
@@ -171,9 +171,9 @@ def force_vs_depth_3d(
     speed : float, optional
         Speed of the translation [m/s].  Needed with ``inertia``; without
         it, a speed whose Froude number ``v^2 / (g L)`` exceeds
-        :data:`terradyn.simulate3d.INERTIAL_FROUDE` issues an
-        :class:`~terradyn.simulate3d.InertiaWarning`, as in
-        :func:`~terradyn.simulate3d.simulate_3d`.
+        :data:`terradyn.stepping3d.INERTIAL_FROUDE` issues an
+        :class:`~terradyn.stepping3d.InertiaWarning`, as in
+        :func:`~terradyn.stepping3d.simulate_3d`.
 
     Returns
     -------

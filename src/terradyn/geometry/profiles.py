@@ -281,6 +281,7 @@ def spline(control_points, *, width, closed=False, n_elements=64, method="cubic"
     if closed:
         points = np.vstack([points, points[:1]])
     chord = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points, axis=0).T))])
+
     if closed:
         curve = CubicSpline(chord, points, bc_type="periodic")
     elif method == "pchip":
