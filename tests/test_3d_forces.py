@@ -206,7 +206,7 @@ def test_cohesive_offset_adds_its_stress():
     n, radius, depth = 32, 0.05, 0.03
     pad = disk(diameter=2 * radius, n_around=n)
     area = n / 2 * radius**2 * np.sin(2 * np.pi / n)
-    material = td.Material(name="m", law=RFT3DLaw(1e6), cohesion=500.0)
+    material = td.Material(name="m", law=RFT3DLaw(1e6), cohesive_offset=500.0)
     fz = simulate_3d(pad, material, _down([depth])).force[0, 2]
     assert fz == pytest.approx(0.875760758e6 * area * depth + 500.0 * area, rel=1e-9)
 

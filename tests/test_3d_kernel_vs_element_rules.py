@@ -20,11 +20,11 @@ from terradyn.laws import RFT3DLaw
 from terradyn.stepping3d import medium_parameters, simulate_3d
 
 MATERIAL = dataclasses.replace(
-    td.materials.get("poppy-cp"), cohesion=120.0, density=1300.0, inertia_coefficient=0.8
+    td.materials.get("poppy-cp"), cohesive_offset=120.0, density=1300.0, inertia_coefficient=0.8
 )
 # the 3D-RFT law takes simulate_3d's compiled kernel (the 2D law above, its NumPy kernel)
 RFT3D_MATERIAL = td.Material(
-    "rft3d-test", RFT3DLaw(6e5, surface_friction=0.4), cohesion=90.0, density=1500.0,
+    "rft3d-test", RFT3DLaw(6e5, surface_friction=0.4), cohesive_offset=90.0, density=1500.0,
     inertia_coefficient=1.1,
 )  # fmt: skip
 

@@ -192,7 +192,7 @@ def test_rft3d_material_json_round_trip(tmp_path):
     law = RFT3DLaw.from_medium(bulk_density=1600.0, internal_friction=0.6, surface_friction=0.4)
     material = td.Material(
         name="sand-3d", law=law, citation=law.citation, density=1600.0,
-        inertia_coefficient=1.2, cohesion=150.0,
+        inertia_coefficient=1.2, cohesive_offset=150.0,
     )  # fmt: skip
     path = td.materials.save(material, tmp_path / "sand.json")
     back = td.materials.load(path)
@@ -200,13 +200,13 @@ def test_rft3d_material_json_round_trip(tmp_path):
     assert back.law.scale == pytest.approx(law.scale, rel=1e-15)
     assert back.law.surface_friction == 0.4
     assert np.array_equal(back.law.coefficients, AGARWAL2023_COEFFICIENTS)
-    assert (back.density, back.inertia_coefficient, back.cohesion) == (1600.0, 1.2, 150.0)
+    assert (back.density, back.inertia_coefficient, back.cohesive_offset) == (1600.0, 1.2, 150.0)
 
 
 def test_old_material_files_still_load(tmp_path):
     path = td.materials.save(td.materials.get("li2013-generic"), tmp_path / "generic.json")
     back = td.materials.load(path)
-    assert back.density is None and back.inertia_coefficient is None and back.cohesion == 0.0
+    assert back.density is None and back.inertia_coefficient is None and back.cohesive_offset == 0.0
 
 
 def test_bad_new_fields_are_named(tmp_path):
@@ -216,7 +216,7 @@ def test_bad_new_fields_are_named(tmp_path):
 
     data = material_to_dict(td.materials.get("li2013-generic"))
     for key, value in (("density_kg_m3", -1.0), ("inertia_coefficient", "x"),
-                       ("cohesion_Pa", float("nan"))):  # fmt: skip
+                       ("cohesive_offset_Pa", float("nan"))):  # fmt: skip
         bad = dict(data, **{key: value})
         with pytest.raises(ValueError, match=f"field '{key}'"):
             material_from_dict(json.loads(json.dumps(bad, allow_nan=True)))

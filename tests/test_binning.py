@@ -93,7 +93,7 @@ def test_submersion_force_and_area_helpers():
 # ------------------------------------------------------------------------------- 3D
 
 COHESIVE = td.Material(
-    "cohesive-3d", RFT3DLaw(8e5), cohesion=300.0, density=1500.0, inertia_coefficient=1.2
+    "cohesive-3d", RFT3DLaw(8e5), cohesive_offset=300.0, density=1500.0, inertia_coefficient=1.2
 )
 PROJECTED = ProjectedLaw(td.materials.get("li2013-generic"))
 
@@ -229,7 +229,7 @@ def test_3d_memory_is_bounded():
 # ------------------------------------------------------------------------------- 2D
 
 LAW2D = td.materials.get("li2013-generic")
-COHESIVE2D = dataclasses.replace(LAW2D, cohesion=150.0)
+COHESIVE2D = dataclasses.replace(LAW2D, cohesive_offset=150.0)
 
 
 def _dense_translation(body, law, direction, depths, *, shadowing, moment_point):

@@ -203,3 +203,21 @@ def test_atomic_writes_get_ordinary_permissions(tmp_path):
     mask = os.umask(0)
     os.umask(mask)
     assert stat.S_IMODE(path.stat().st_mode) == 0o666 & ~mask
+
+
+def test_the_cohesive_offset_is_written_under_its_name_and_old_files_still_load(tmp_path):
+    # files written before the rename say "cohesion_Pa": read as the cohesive offset
+    material = td.Material(
+        name="cohesive", law=td.materials.get("li2013-generic").law, cohesive_offset=150.0
+    )
+    data = material_to_dict(material)
+    assert data["cohesive_offset_Pa"] == 150.0 and "cohesion_Pa" not in data
+    old = {key: value for key, value in data.items() if key != "cohesive_offset_Pa"}
+    old["cohesion_Pa"] = 150.0
+    path = tmp_path / "old.json"
+    path.write_text(json.dumps(old), encoding="utf-8")
+    assert read_material(path).cohesive_offset == 150.0
+    with pytest.raises(MaterialFileError, match="field 'cohesion_Pa'"):
+        material_from_dict(dict(old, cohesion_Pa=-1.0))
+    with pytest.raises(MaterialFileError, match="'cohesion_Pa' and 'cohesive_offset_Pa'"):
+        material_from_dict(dict(data, cohesion_Pa=150.0))

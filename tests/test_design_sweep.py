@@ -288,7 +288,7 @@ def test_sweep_keeps_the_materials_cohesion(small_family, tmp_path, workers):
     # each row equals the core's force_vs_depth with the same Material
     import dataclasses
 
-    cohesive = dataclasses.replace(td.materials.get("li2013-generic"), cohesion=2000.0)
+    cohesive = dataclasses.replace(td.materials.get("li2013-generic"), cohesive_offset=2000.0)
     spec = SweepSpec(small_family, cohesive, gammas=np.radians([45]), n_depths=11)
     table = sweep(spec, output=tmp_path / "cohesive", workers=workers, chunk_size=7).table
     fz = table.column("fz_N").to_numpy()
@@ -304,7 +304,7 @@ def test_sweep_keeps_the_materials_cohesion(small_family, tmp_path, workers):
         .table.column("fz_N")
         .to_numpy()
     )
-    assert np.all(fz > plain)  # cohesion adds support on every shape
+    assert np.all(fz > plain)  # cohesive_offset adds support on every shape
     for shape in (0, small_family.size - 1):
         batch = small_family.elements([shape])
         body = td.geometry.Elements(

@@ -20,7 +20,7 @@ LI = td.materials.get("li2013-generic")
 
 def _rft_material(**extra):
     return td.Material("rft3d-test", RFT3DLaw(8.0e5), density=1500.0, inertia_coefficient=0.8,
-                       cohesion=300.0, **extra)  # fmt: skip
+                       cohesive_offset=300.0, **extra)  # fmt: skip
 
 
 def _poses(count, seed, *, depth=0.03, speed=0.2, spin=3.0):
@@ -104,7 +104,7 @@ def test_projected_law_equals_simulate_3d(closed):
     assert not evaluator.compiled
     # a 2D Material in 3D: the projection, with the Material's cohesion and inertia
     material = td.Material("li-cohesive", LI.law, density=1400.0, inertia_coefficient=1.1,
-                           cohesion=250.0)  # fmt: skip
+                           cohesive_offset=250.0)  # fmt: skip
     _check_3d(body, material, inertia=True, seed=5)
 
 
@@ -129,7 +129,7 @@ class _AngleOnlyLaw:
 
 @pytest.mark.parametrize(
     "material",
-    [LI, td.Material("li-cohesive", LI.law, cohesion=400.0), _AngleOnlyLaw(LI.law)],
+    [LI, td.Material("li-cohesive", LI.law, cohesive_offset=400.0), _AngleOnlyLaw(LI.law)],
     ids=["fourier", "fourier-cohesive", "angle-law"],
 )
 @pytest.mark.parametrize("two_sided", [False, True])
@@ -138,8 +138,9 @@ def test_2d_equals_simulate_without_shadowing(material, two_sided):
         [[-0.03, 0.0], [0.03, 0.0], [0.04, 0.02], [0.0, 0.035], [-0.04, 0.02]],
         width=0.05, n_elements=40,
     )  # fmt: skip
-    body = Elements(outline.centres, outline.normals, outline.areas, closed=not two_sided,
-                    width=outline.width)
+    body = Elements(
+        outline.centres, outline.normals, outline.areas, closed=not two_sided, width=outline.width
+    )
     motion = _motion_2d(12, seed=7)
     history = simulate(body, material, motion, shadowing=False, surface_height=0.005)
     evaluator = Evaluator(body, material, surface_height=0.005)

@@ -53,10 +53,10 @@ def test_check_values_of_the_li_law_through_the_whole_chain():
 
 def test_rod_and_cohesion_add_their_hand_calculated_forces():
     law = td.materials.get("demo-powder")
-    rod_drag, cohesion = 50.0, 200.0  # N/m, Pa
+    rod_drag, cohesive_offset = 50.0, 200.0  # N/m, Pa
     data = td.experiments.simulate_experiment(
         law, protocol=protocol([0], [60], repeats=1), output_rate=100,
-        **quiet(rod_drag=rod_drag, cohesive_offset=cohesion),
+        **quiet(rod_drag=rod_drag, cohesive_offset=cohesive_offset),
     )  # fmt: skip
     rod = data.rods()[0]
     depth = rod.depths()
@@ -65,10 +65,10 @@ def test_rod_and_cohesion_add_their_hand_calculated_forces():
     assert rod.force[i, 0] == pytest.approx(-rod_drag * depth[i] * 0.5, rel=1e-9)
     assert rod.force[i, 1] == pytest.approx(rod_drag * depth[i] * math.sin(math.radians(60)))
     plate = data.plates()[0]
-    # the core's cohesion model (Material.cohesion): extra depth c / alpha_z(0, 90 deg),
+    # the core's model (Material.cohesive_offset): extra depth c / alpha_z(0, 90 deg),
     # here 200 Pa / 0.25 N/cm^3 = 200 / 2.5e5 m = 0.8 mm, on the whole (flat) plate
     ax, az = law.alpha(0.0, math.radians(60))
-    extra = cohesion / 2.5e5
+    extra = cohesive_offset / 2.5e5
     expected_z = az * AREA * (depth[i] + extra)
     assert plate.force[i, 1] - rod.force[i, 1] == pytest.approx(expected_z, rel=1e-9)
     expected_x = -ax * AREA * (depth[i] + extra)
@@ -76,11 +76,11 @@ def test_rod_and_cohesion_add_their_hand_calculated_forces():
 
 
 def test_cohesive_offset_is_the_materials_cohesion_in_the_core():
-    # the same forces as force_vs_depth with Material(cohesion=c), and the material's own
-    # cohesion is used when no offset is given
+    # the same forces as force_vs_depth with Material(cohesive_offset=c), and the material's own
+    # cohesive_offset is used when no offset is given
     import dataclasses
 
-    law = dataclasses.replace(td.materials.get("demo-powder"), cohesion=300.0)
+    law = dataclasses.replace(td.materials.get("demo-powder"), cohesive_offset=300.0)
     p = protocol([30], [45], repeats=1)
     own = td.experiments.simulate_experiment(law, protocol=p, output_rate=100, **quiet())
     given = td.experiments.simulate_experiment(
@@ -134,9 +134,9 @@ def test_shipped_demo_is_synthetic_small_and_fits():
     assert "SYNTHETIC" in readme and "NOT measurements" in readme
     data = td.experiments.read(folder)
     assert data.synthetic and len(data.plates()) == 108  # 54 intrusions + 54 drags
-    # made with a cohesion of 150 Pa (README.txt): fitted back within 3 standard errors
+    # made with a cohesive_offset of 150 Pa (README.txt): fitted back within 3 standard errors
     assert data.metadata["cohesive_offset_Pa"] == "150"
-    assert "extra depth" in data.metadata["cohesion_model"]
+    assert "extra depth" in data.metadata["cohesive_offset_model"]
     fit = td.fitting.fit_law(td.fitting.alpha_table(data), bootstrap=0)
-    assert abs(fit.cohesion - 150.0) < 3 * fit.cohesion_error
-    assert 0 < fit.cohesion_error < 50.0
+    assert abs(fit.cohesive_offset - 150.0) < 3 * fit.cohesive_offset_error
+    assert 0 < fit.cohesive_offset_error < 50.0

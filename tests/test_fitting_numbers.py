@@ -53,7 +53,7 @@ def test_fit_law_standard_errors_by_hand():
 
 def test_a_negative_cohesion_estimate_is_recorded_and_the_material_gets_zero():
     # intercepts = -100 Pa * alpha / alpha_z(0, 90 deg) exactly: the estimate is -100 Pa,
-    # which a Material cannot hold (cohesion >= 0): it gets 0 and the provenance says both
+    # which a Material cannot hold (cohesive_offset >= 0): it gets 0 and the provenance says both
     beta = np.radians([0.0, 45.0, 90.0, -45.0])
     gamma = np.full(4, math.pi / 2)
     az = np.array([1.0, 2.0, 3.0, 2.0]) * 1e5  # A[0,0] = 2e5, A[1,0] = -1e5, alpha_z0 = 1e5
@@ -62,12 +62,12 @@ def test_a_negative_cohesion_estimate_is_recorded_and_the_material_gets_zero():
     fit = td.fitting.fit_law(
         td.fitting.AlphaTable(beta, gamma, repeats), ["A[0,0]", "A[1,0]"], bootstrap=0
     )
-    assert fit.cohesion == pytest.approx(-100.0, rel=1e-9)
-    assert fit.material.cohesion == 0.0
-    assert fit.material.provenance["cohesion_Pa"] == pytest.approx(-100.0, rel=1e-9)
-    assert fit.material.provenance["cohesion_in_material_Pa"] == 0.0
+    assert fit.cohesive_offset == pytest.approx(-100.0, rel=1e-9)
+    assert fit.material.cohesive_offset == 0.0
+    assert fit.material.provenance["cohesive_offset_Pa"] == pytest.approx(-100.0, rel=1e-9)
+    assert fit.material.provenance["cohesive_offset_in_material_Pa"] == 0.0
 
 
 def test_fit_cohesion_refuses_mismatched_arrays():
     with pytest.raises(ValueError, match=r"intercepts, alphas: expected arrays of the same shape"):
-        td.fitting.fit_cohesion([1.0, 2.0], [1.0], 1.0)
+        td.fitting.fit_cohesive_offset([1.0, 2.0], [1.0], 1.0)

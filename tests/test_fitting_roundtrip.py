@@ -60,9 +60,9 @@ def test_li2013_terms_recover_the_published_coefficients():
 
 
 def test_noisy_round_trip_within_tolerance(demo_law):
-    cohesion = 300.0
+    cohesive_offset = 300.0
     data = td.experiments.simulate_experiment(
-        demo_law, output_rate=50, seed=11, cohesive_offset=cohesion
+        demo_law, output_rate=50, seed=11, cohesive_offset=cohesive_offset
     )
     table = td.fitting.alpha_table(data)
     fit = td.fitting.fit_law(table, "full", bootstrap=200, seed=1)
@@ -72,25 +72,25 @@ def test_noisy_round_trip_within_tolerance(demo_law):
     assert all(
         np.isfinite(fit.standard_errors[t]) and fit.standard_errors[t] > 0 for t in fit.terms
     )
-    # the intercept of a horizontal plate pushed down is the cohesion, within 10 %
+    # the intercept of a horizontal plate pushed down is the cohesive_offset, within 10 %
     down = np.isclose(table.intrusion_angle, math.pi / 2) & np.isclose(table.attack_angle, 0)
-    np.testing.assert_allclose(table.intercept_z[down], cohesion, rtol=0.1)
+    np.testing.assert_allclose(table.intercept_z[down], cohesive_offset, rtol=0.1)
     assert set(table.trial_count) == {3}
-    # the cohesion fitted back from all intercepts within 10 % (30 Pa) and within 3
+    # the cohesive_offset fitted back from all intercepts within 10 % (30 Pa) and within 3
     # standard errors, the standard error below 10 %; the material and provenance carry it
-    assert fit.cohesion == pytest.approx(cohesion, rel=0.1)
-    assert 0 < fit.cohesion_error < 30.0
-    assert abs(fit.cohesion - cohesion) < 3 * fit.cohesion_error
+    assert fit.cohesive_offset == pytest.approx(cohesive_offset, rel=0.1)
+    assert 0 < fit.cohesive_offset_error < 30.0
+    assert abs(fit.cohesive_offset - cohesive_offset) < 3 * fit.cohesive_offset_error
     # the bootstrap interval (95 %) holds the estimate and the truth, and is wider than
     # +-1 classical standard error (x and z intercepts of a cell share their trials)
-    low, high = fit.cohesion_interval
-    assert low < fit.cohesion < high and low < cohesion < high
-    assert high - low > 2 * fit.cohesion_error
-    assert fit.material.provenance["cohesion_confidence_interval_Pa"] == [low, high]
-    assert fit.material.cohesion == pytest.approx(fit.cohesion)
-    assert fit.material.provenance["cohesion_Pa"] == pytest.approx(fit.cohesion)
-    assert fit.material.provenance["cohesion_standard_error_Pa"] == pytest.approx(
-        fit.cohesion_error
+    low, high = fit.cohesive_offset_interval
+    assert low < fit.cohesive_offset < high and low < cohesive_offset < high
+    assert high - low > 2 * fit.cohesive_offset_error
+    assert fit.material.provenance["cohesive_offset_confidence_interval_Pa"] == [low, high]
+    assert fit.material.cohesive_offset == pytest.approx(fit.cohesive_offset)
+    assert fit.material.provenance["cohesive_offset_Pa"] == pytest.approx(fit.cohesive_offset)
+    assert fit.material.provenance["cohesive_offset_standard_error_Pa"] == pytest.approx(
+        fit.cohesive_offset_error
     )
 
 
@@ -99,29 +99,31 @@ def test_noise_free_cohesion_round_trip_is_exact(demo_law):
         demo_law, output_rate=50, noise=0.0, repeat_scatter=0.0, cohesive_offset=250.0
     )
     fit = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=0)
-    assert fit.cohesion == pytest.approx(250.0, abs=0.05)
-    assert all(math.isnan(v) for v in fit.cohesion_interval)  # bootstrap=0: no interval
+    assert fit.cohesive_offset == pytest.approx(250.0, abs=0.05)
+    assert all(math.isnan(v) for v in fit.cohesive_offset_interval)  # bootstrap=0: no interval
     # without noise or scatter every resample is the same table: the interval is a point
     resampled = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=20)
-    assert resampled.cohesion_interval == pytest.approx((250.0, 250.0), abs=0.05)
-    no = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=0, cohesion=False)
-    assert no.material.cohesion == 0.0 and math.isnan(no.cohesion)
+    assert resampled.cohesive_offset_interval == pytest.approx((250.0, 250.0), abs=0.05)
+    no = td.fitting.fit_law(
+        td.fitting.alpha_table(data), "full", bootstrap=0, cohesive_offset=False
+    )
+    assert no.material.cohesive_offset == 0.0 and math.isnan(no.cohesive_offset)
 
 
 def test_fit_cohesion_by_hand():
     # alpha_z0 = 2 N/m^3, alphas 1, 2, 2 -> u = alpha / alpha_z0 = 0.5, 1, 1;
     # intercepts 1, 2, 2 Pa lie on y = 2 u: c = 2 Pa, standard error 0
-    c, se = td.fitting.fit_cohesion([1.0, 2.0, 2.0], [1.0, 2.0, 2.0], 2.0)
+    c, se = td.fitting.fit_cohesive_offset([1.0, 2.0, 2.0], [1.0, 2.0, 2.0], 2.0)
     assert c == pytest.approx(2.0) and se == pytest.approx(0.0, abs=1e-12)
     # one more point y = 1.5 at u = 1: sum(u y) = 0.5 + 2 + 2 + 1.5 = 6, sum(u^2) = 3.25,
     # c = 6 / 3.25 = 1.846154 Pa; residuals 0.076923, 0.153846, 0.153846, -0.346154,
     # RSS = 0.005917 + 0.023669 + 0.023669 + 0.119822 = 0.173077, s^2 = RSS / 3 = 0.057692,
     # SE = sqrt(0.057692 / 3.25) = 0.133235 Pa
-    c, se = td.fitting.fit_cohesion([1.0, 2.0, 2.0, 1.5], [1.0, 2.0, 2.0, 2.0], 2.0)
+    c, se = td.fitting.fit_cohesive_offset([1.0, 2.0, 2.0, 1.5], [1.0, 2.0, 2.0, 2.0], 2.0)
     assert c == pytest.approx(1.846154, abs=1e-6)
     assert se == pytest.approx(0.133235, abs=1e-6)
     # nothing to estimate from: NaN
-    assert all(math.isnan(v) for v in td.fitting.fit_cohesion([np.nan], [1.0], 2.0))
+    assert all(math.isnan(v) for v in td.fitting.fit_cohesive_offset([np.nan], [1.0], 2.0))
 
 
 def test_bootstrap_intervals_cover_at_about_their_nominal_rate(demo_law):

@@ -145,10 +145,10 @@ def test_gravity_presets_and_scaling():
         "europa": 1.31,
         "enceladus": 0.113,
     }
-    cohesive = td.Material(name="c", law=GENERIC.law, cohesion=300.0)
+    cohesive = td.Material(name="c", law=GENERIC.law, cohesive_offset=300.0)
     moon = at_gravity(cohesive, "moon")
     assert moon.vertical_scale == pytest.approx(1e6 * 1.62 / 9.81)
-    assert moon.cohesion == 300.0  # cohesion does not scale with g
+    assert moon.cohesive_offset == 300.0  # cohesion does not scale with g
     assert moon.gravity == 1.62
     rft = td.Material(
         name="r", law=RFT3DLaw.from_medium(bulk_density=1500.0, internal_friction=0.5)

@@ -74,7 +74,7 @@ def at_gravity(material, gravity):
     Returns
     -------
     Material
-        Same name, cohesion, density and inertia coefficient; law scaled;
+        Same name, cohesive offset, density and inertia coefficient; law scaled;
         ``gravity`` set; the scaling recorded in ``notes`` and ``provenance``.
 
     Examples

@@ -45,10 +45,10 @@ class Material:
     inertia_coefficient : float or None
         ``lambda`` [-] of the dynamic-RFT inertial stress
         ``lambda rho (v . n)^2`` (Agarwal et al. 2021); None when unknown.
-    cohesion : float
+    cohesive_offset : float
         Cohesive offset [Pa]: the stress intercept at zero depth of a
         horizontal plate pushed straight down.  It does not scale with
-        gravity (see :mod:`terradyn.gravity`); 0 for a cohesionless medium.
+        gravity (see :mod:`terradyn.gravity`); 0 for a medium without one.
 
     Examples
     --------
@@ -67,7 +67,7 @@ class Material:
     provenance: Mapping = field(default_factory=dict)
     density: float | None = None
     inertia_coefficient: float | None = None
-    cohesion: float = 0.0
+    cohesive_offset: float = 0.0
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
@@ -83,7 +83,9 @@ class Material:
             if value is not None:
                 object.__setattr__(self, name, positive(value, name))
         object.__setattr__(
-            self, "cohesion", positive(self.cohesion, "cohesion", unit="Pa", allow_zero=True)
+            self,
+            "cohesive_offset",
+            positive(self.cohesive_offset, "cohesive_offset", unit="Pa", allow_zero=True),
         )
         object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
 
@@ -112,10 +114,10 @@ class Material:
     @property
     def cohesive_depth(self):
         """Depth whose frictional stress equals the cohesive offset [m]:
-        ``cohesion / alpha_z(0, 90 deg)``.  The core adds it to the depth of
+        ``cohesive_offset / alpha_z(0, 90 deg)``.  The core adds it to the depth of
         every submerged leading element, so the offset acts along each
         element's frictional stress (as in :mod:`terradyn.forces3d`)."""
-        return self.cohesion / self.vertical_scale if self.cohesion else 0.0
+        return self.cohesive_offset / self.vertical_scale if self.cohesive_offset else 0.0
 
 
 def _rebuild(cls, values):

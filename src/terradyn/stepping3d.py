@@ -114,7 +114,7 @@ def medium_parameters(material, *, inertia):
         inertia coefficient (the message names the field).
     """
     law = as_law3d(material)
-    cohesion = float(getattr(material, "cohesion", 0.0) or 0.0)
+    cohesion = float(getattr(material, "cohesive_offset", 0.0) or 0.0)
     gravity = float(getattr(material, "gravity", EARTH_GRAVITY))
     inertial = 0.0
     if inertia:

@@ -6,13 +6,13 @@ fitted back from these data can be compared with the law that made them.  On
 top of the law, and each optional:
 
 * a cohesive offset ``cohesive_offset`` [Pa], modelled exactly as the core
-  models :attr:`terradyn.Material.cohesion`: an EXTRA DEPTH
-  ``cohesion / alpha_z(0, 90 deg)`` on every submerged leading element (the
+  models :attr:`terradyn.Material.cohesive_offset`: an EXTRA DEPTH
+  ``cohesive_offset / alpha_z(0, 90 deg)`` on every submerged leading element (the
   Mohr-Coulomb "attraction" ``c cot(phi)`` acting as extra overburden).  The
   forces come from :func:`terradyn.force_vs_depth` with the material's
-  cohesion replaced, so the intercept of stress against depth of cell
-  ``(beta, gamma)`` is ``alpha(beta, gamma) * cohesion / alpha_z(0, 90 deg)``
-  (``cohesion`` itself for a horizontal plate pushed straight down);
+  cohesive offset replaced, so the intercept of stress against depth of cell
+  ``(beta, gamma)`` is ``alpha(beta, gamma) * cohesive_offset / alpha_z(0, 90 deg)``
+  (``cohesive_offset`` itself for a horizontal plate pushed straight down);
 * rod drag ``rod_drag * depth`` [N] opposing the motion, in plate and
   rod-only runs alike (the rod is immersed as deep as the plate centre);
 * repeat-to-repeat scatter: each plate trial's law is scaled by a factor
@@ -140,14 +140,18 @@ def _layers(centre_depth, lowest_depth, protocol, surface_layer, bottom_layer):
     return factor
 
 
-def _with_cohesion(material, cohesion):
-    """The material with its cohesion set (a bare law is wrapped in a Material)."""
+def _with_cohesive_offset(material, cohesive_offset):
+    """The material with its cohesive offset set (a bare law is wrapped in a Material)."""
     if isinstance(material, Material):
-        if cohesion is None:
+        if cohesive_offset is None:
             return material
-        return dataclasses.replace(material, cohesion=cohesion)
+        return dataclasses.replace(material, cohesive_offset=cohesive_offset)
     name = getattr(material, "name", type(material).__name__)
-    return Material(name=str(name), law=material, cohesion=0.0 if cohesion is None else cohesion)
+    return Material(
+        name=str(name),
+        law=material,
+        cohesive_offset=0.0 if cohesive_offset is None else cohesive_offset,
+    )
 
 
 def simulate_experiment(
@@ -173,10 +177,10 @@ def simulate_experiment(
     protocol : StudyProtocol, optional
         Grid, plate, speed, repeats, container (default: the study's).
     cohesive_offset : float, optional
-        Cohesion [Pa] of the medium, in the core's model (extra depth
-        ``cohesion / alpha_z(0, 90 deg)`` on every submerged leading element,
-        :attr:`terradyn.Material.cohesion`); it replaces the material's own
-        cohesion.  Default: the material's cohesion (0 for a bare law).
+        Cohesive offset [Pa] of the medium, in the core's model (extra depth
+        ``cohesive_offset / alpha_z(0, 90 deg)`` on every submerged leading element,
+        :attr:`terradyn.Material.cohesive_offset`); it replaces the material's own
+        cohesive offset.  Default: the material's cohesive offset (0 for a bare law).
     rod_drag : float
         Rod drag per unit immersion depth [N/m].
     noise : float
@@ -231,7 +235,7 @@ def simulate_experiment(
         )
     factor = round(factor)
     source = material
-    material = _with_cohesion(material, cohesive_offset)
+    material = _with_cohesive_offset(material, cohesive_offset)
     rng = np.random.default_rng(seed)
     half = protocol.plate_length / 2
     trials = []
@@ -312,9 +316,9 @@ def simulate_experiment(
         "note": "SYNTHETIC data made from a known law by terradyn; not a measurement of any medium",
         "description": "virtual plate experiments made by terradyn.experiments.simulate_experiment",
         "law": name,
-        "cohesive_offset_Pa": f"{material.cohesion:g}",
-        "cohesion_model": "extra depth cohesion / alpha_z(0, 90 deg) on submerged leading "
-        "elements (terradyn.Material.cohesion)",
+        "cohesive_offset_Pa": f"{material.cohesive_offset:g}",
+        "cohesive_offset_model": "extra depth cohesive offset / alpha_z(0, 90 deg) on submerged "
+        "leading elements (terradyn.Material.cohesive_offset)",
         "rod_drag_N_m": f"{rod_drag:g}",
         "noise_N": f"{noise:g}",
         "repeat_scatter": f"{repeat_scatter:g}",

@@ -11,7 +11,7 @@ True
 """
 
 from terradyn.fitting import compare, validation
-from terradyn.fitting.cohesion import fit_cohesion
+from terradyn.fitting.cohesive_offset import fit_cohesive_offset
 from terradyn.fitting.fourier_fit import FitResult, fit_law, undetermined_terms
 from terradyn.fitting.lines import LineFit, fit_line
 from terradyn.fitting.processing import (
@@ -32,7 +32,7 @@ __all__ = [
     "LineFit",
     "alpha_table",
     "compare",
-    "fit_cohesion",
+    "fit_cohesive_offset",
     "fit_law",
     "fit_line",
     "plate_stress",

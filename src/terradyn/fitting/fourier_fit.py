@@ -16,9 +16,9 @@ rescaled bootstrap), which brings the coverage of the intervals close to
 nominal even with the study's three repeats.  Cells with one repeat do not
 vary.  The random generator is seeded (``seed``).
 
-The cohesion of the fitted :class:`~terradyn.Material` comes from the
+The cohesive offset of the fitted :class:`~terradyn.Material` comes from the
 table's intercepts in the core's extra-depth model (see
-:mod:`terradyn.fitting.cohesion`): ``intercept = alpha * c / alpha_z(0, 90
+:mod:`terradyn.fitting.cohesive_offset`): ``intercept = alpha * c / alpha_z(0, 90
 deg)``, least squares over the x and z intercepts of every cell, on the
 fitted law's alpha.
 """
@@ -34,7 +34,7 @@ import numpy as np
 
 from terradyn._version import __version__
 from terradyn.conventions import N_PER_CM3
-from terradyn.fitting.cohesion import fit_cohesion
+from terradyn.fitting.cohesive_offset import fit_cohesive_offset
 from terradyn.fitting.table import AlphaTable
 from terradyn.laws import FourierLaw, design_matrix, term_set
 from terradyn.material import Material
@@ -111,14 +111,14 @@ class FitResult:
     table : AlphaTable
     bootstrap : numpy.ndarray, shape (b, k)
         The bootstrap coefficients [N/m^3] (empty with ``bootstrap=0``).
-    cohesion, cohesion_error : float
-        Least-squares cohesion from the intercepts and its classical standard
-        error [Pa] (NaN when not estimated); ``material.cohesion`` is this
+    cohesive_offset, cohesive_offset_error : float
+        Least-squares cohesive offset from the intercepts and its classical standard
+        error [Pa] (NaN when not estimated); ``material.cohesive_offset`` is this
         value, or 0 when it is NaN or negative (the provenance says so).  The
         classical error treats the 2c intercepts as independent; the x and z
         intercepts of a cell share their trials, so prefer the interval.
-    cohesion_interval : (float, float)
-        Bootstrap percentile interval of the cohesion at ``confidence`` [Pa]
+    cohesive_offset_interval : (float, float)
+        Bootstrap percentile interval of the cohesive offset at ``confidence`` [Pa]
         (the same resamples of whole trials as the coefficients; NaN without
         bootstrap).
     """
@@ -138,15 +138,15 @@ class FitResult:
     residuals: np.ndarray = field(repr=False)
     table: AlphaTable = field(repr=False)
     bootstrap: np.ndarray = field(repr=False)
-    cohesion: float = float("nan")
-    cohesion_error: float = float("nan")
-    cohesion_interval: tuple = (float("nan"), float("nan"))
+    cohesive_offset: float = float("nan")
+    cohesive_offset_error: float = float("nan")
+    cohesive_offset_interval: tuple = (float("nan"), float("nan"))
 
     def __post_init__(self):
-        object.__setattr__(self, "cohesion", float(self.cohesion))
-        object.__setattr__(self, "cohesion_error", float(self.cohesion_error))
-        interval = tuple(float(v) for v in self.cohesion_interval)
-        object.__setattr__(self, "cohesion_interval", interval)
+        object.__setattr__(self, "cohesive_offset", float(self.cohesive_offset))
+        object.__setattr__(self, "cohesive_offset_error", float(self.cohesive_offset_error))
+        interval = tuple(float(v) for v in self.cohesive_offset_interval)
+        object.__setattr__(self, "cohesive_offset_interval", interval)
         for name in ("coefficients", "standard_errors"):
             values = {k: float(v) for k, v in getattr(self, name).items()}
             object.__setattr__(self, name, MappingProxyType(values))
@@ -200,8 +200,8 @@ def _bootstrap_means(table, resamples, rng, names=("alpha_x", "alpha_z")):
     return centre + inflate[None, :, None] * (means - centre)
 
 
-def _bootstrap_cohesion(means, fits, vertical, horizontal, table):
-    """Cohesion of every bootstrap resample, shape (b,): the resampled coefficients'
+def _bootstrap_cohesive_offset(means, fits, vertical, horizontal, table):
+    """Cohesive offset of every bootstrap resample, shape (b,): the resampled coefficients'
     alpha against the resampled intercepts (columns 2 and 3 of ``means``)."""
     count = means.shape[0]
     fitted = np.zeros((count, len(table), 2))
@@ -233,7 +233,7 @@ def fit_law(
     seed=0,
     name="fitted-law",
     date=None,
-    cohesion=True,
+    cohesive_offset=True,
 ):
     """Fit a Fourier stress law to an alpha table.
 
@@ -254,10 +254,10 @@ def fit_law(
         Name of the fitted material.
     date : str, optional
         ISO date recorded in the provenance (default: now, UTC).
-    cohesion : bool
-        Estimate the cohesion [Pa] from the table's intercepts (default;
-        :mod:`terradyn.fitting.cohesion`).  False, or a table without
-        intercepts, gives a cohesionless material.
+    cohesive_offset : bool
+        Estimate the cohesive offset [Pa] from the table's intercepts (default;
+        :mod:`terradyn.fitting.cohesive_offset`).  False, or a table without
+        intercepts, gives a material without a cohesive offset.
 
     Returns
     -------
@@ -313,14 +313,14 @@ def fit_law(
     rmse = float(np.sqrt(sum(rss[k] for k in used) / (cells * len(used))))
     samples = np.zeros((0, len(ordered)))
     intervals = {t: (float("nan"), float("nan")) for t in ordered}
-    estimate_cohesion = bool(cohesion) and all(
+    estimate_cohesive_offset = bool(cohesive_offset) and all(
         name in table.repeats for name in ("intercept_x", "intercept_z")
     )
-    cohesion_interval = (float("nan"), float("nan"))
+    cohesive_offset_interval = (float("nan"), float("nan"))
     if bootstrap:
         rng = np.random.default_rng(seed)
         names = ["alpha_x", "alpha_z"]
-        if estimate_cohesion:
+        if estimate_cohesive_offset:
             names += ["intercept_x", "intercept_z"]
         means = _bootstrap_means(table, bootstrap, rng, names)  # (b, c, 2 or 4)
         columns = {}
@@ -332,22 +332,22 @@ def fit_law(
         tail = 100 * (1 - confidence) / 2
         low, high = np.percentile(samples, [tail, 100 - tail], axis=0)
         intervals = {t: (float(a), float(b)) for t, a, b in zip(ordered, low, high, strict=True)}
-        if estimate_cohesion:
-            resampled = _bootstrap_cohesion(means, fits, vertical, horizontal, table)
+        if estimate_cohesive_offset:
+            resampled = _bootstrap_cohesive_offset(means, fits, vertical, horizontal, table)
             if np.isfinite(resampled).all():
-                cohesion_interval = tuple(
+                cohesive_offset_interval = tuple(
                     float(v) for v in np.percentile(resampled, [tail, 100 - tail])
                 )
     law = FourierLaw(ordered, np.array([coefficients[t] for t in ordered]))
-    cohesion_estimate, cohesion_error = float("nan"), float("nan")
-    if estimate_cohesion:
+    cohesive_offset_estimate, cohesive_offset_error = float("nan"), float("nan")
+    if estimate_cohesive_offset:
         fitted = np.broadcast_to(law.alpha(table.attack_angle, table.intrusion_angle), (2, cells))
-        cohesion_estimate, cohesion_error = fit_cohesion(
+        cohesive_offset_estimate, cohesive_offset_error = fit_cohesive_offset(
             np.concatenate([table.intercept_x, table.intercept_z]),
             fitted.ravel(),
             float(law.alpha(0.0, np.pi / 2)[1]),
         )
-    material_cohesion = cohesion_estimate if cohesion_estimate > 0 else 0.0
+    material_cohesive_offset = cohesive_offset_estimate if cohesive_offset_estimate > 0 else 0.0
     when = date or datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
     synthetic = table.metadata.get("synthetic") == "true"
     provenance = {
@@ -371,18 +371,22 @@ def fit_law(
         "standard_errors_N_cm3": {
             t: (None if np.isnan(errors[t]) else float(errors[t]) / N_PER_CM3) for t in ordered
         },
-        "cohesion_Pa": None if np.isnan(cohesion_estimate) else cohesion_estimate,
-        "cohesion_standard_error_Pa": None if np.isnan(cohesion_error) else cohesion_error,
-        "cohesion_confidence_interval_Pa": (
-            None if np.isnan(cohesion_interval[0]) else list(cohesion_interval)
+        "cohesive_offset_Pa": None
+        if np.isnan(cohesive_offset_estimate)
+        else cohesive_offset_estimate,
+        "cohesive_offset_standard_error_Pa": None
+        if np.isnan(cohesive_offset_error)
+        else cohesive_offset_error,
+        "cohesive_offset_confidence_interval_Pa": (
+            None if np.isnan(cohesive_offset_interval[0]) else list(cohesive_offset_interval)
         ),
-        "cohesion_method": (
+        "cohesive_offset_method": (
             "least squares of the cell-mean intercepts (x and z) on fitted alpha / "
-            "alpha_z(0, 90 deg): the extra-depth model of terradyn.Material.cohesion"
-            if cohesion
-            else "not estimated (cohesion=False)"
+            "alpha_z(0, 90 deg): the extra-depth model of terradyn.Material.cohesive_offset"
+            if cohesive_offset
+            else "not estimated (cohesive_offset=False)"
         ),
-        "cohesion_in_material_Pa": material_cohesion,
+        "cohesive_offset_in_material_Pa": material_cohesive_offset,
         "bootstrap": {"resamples": bootstrap, "seed": seed, "confidence": confidence},
         "confidence_intervals_N_cm3": {
             t: (None if np.isnan(a) else [a / N_PER_CM3, b / N_PER_CM3])
@@ -399,7 +403,7 @@ def fit_law(
         "arXiv 2412.05801; Fourier form of Li, Zhang and Goldman 2013)",
         notes=notes,
         provenance=provenance,
-        cohesion=material_cohesion,
+        cohesive_offset=material_cohesive_offset,
     )
     return FitResult(
         material=material,
@@ -417,7 +421,7 @@ def fit_law(
         residuals=residuals,
         table=table,
         bootstrap=samples,
-        cohesion=cohesion_estimate,
-        cohesion_error=cohesion_error,
-        cohesion_interval=cohesion_interval,
+        cohesive_offset=cohesive_offset_estimate,
+        cohesive_offset_error=cohesive_offset_error,
+        cohesive_offset_interval=cohesive_offset_interval,
     )

@@ -15,7 +15,9 @@ Format (version 1)::
 
 Optional fields (absent in older files, which still load):
 ``"density_kg_m3"`` (bulk density), ``"inertia_coefficient"`` (lambda of
-dynamic RFT), ``"cohesion_Pa"`` (cohesive offset, default 0).  A 3D-RFT
+dynamic RFT), ``"cohesive_offset_Pa"`` (the plate-law intercept, default 0;
+files written before it was renamed say ``"cohesion_Pa"``, which is still
+read, never written).  A 3D-RFT
 material has ``"law": "rft3d"`` and ``coefficients`` ``{"xi": {"n": xi_n},
 "friction": {"surface": mu_surf}, "c1": {"0": ..., "19": ...}, "c2": ...,
 "c3": ...}`` with ``xi_n`` in ``units`` and ``c1..c3`` dimensionless.
@@ -51,8 +53,11 @@ STRESS_GRADIENT_UNITS = {"N/m^3": 1.0, "kN/m^3": 1.0e3, "N/cm^3": 1.0e6, "N/mm^3
 _OPTIONAL_FIELDS = (
     ("density_kg_m3", "density", True),
     ("inertia_coefficient", "inertia_coefficient", True),
-    ("cohesion_Pa", "cohesion", False),
+    ("cohesive_offset_Pa", "cohesive_offset", False),
 )
+
+#: keys of older files, read as the current key: {old key: current key}
+_LEGACY_KEYS = {"cohesion_Pa": "cohesive_offset_Pa"}
 
 
 class MaterialFileError(ValueError):
@@ -68,6 +73,7 @@ FIELDS = (
     "format", "version", "name", "law", "units", "coefficients",
     "citation", "notes", "gravity_m_s2", "provenance",
     *(key for key, _, _ in _OPTIONAL_FIELDS),
+    *_LEGACY_KEYS,
 )  # fmt: skip
 
 
@@ -86,6 +92,9 @@ def material_from_dict(data, *, source="material"):
             f"unknown field(s) {unknown}; expected only {list(FIELDS)} "
             "(put free-form data under 'provenance')",
         )
+    for old, new in _LEGACY_KEYS.items():
+        if old in data and new in data:
+            _fail(source, f"fields '{old}' and '{new}': expected one of them (the same field)")
     if data.get("format", "terradyn-material") != "terradyn-material":
         _fail(source, f"field 'format': expected 'terradyn-material', got {data['format']!r}")
     if data.get("version", 1) != 1:
@@ -132,7 +141,10 @@ def material_from_dict(data, *, source="material"):
     if not isinstance(provenance, dict):
         _fail(source, "field 'provenance': expected an object")
     optional = {}
+    legacy = {new: old for old, new in _LEGACY_KEYS.items()}
     for key, attribute, positive in _OPTIONAL_FIELDS:
+        if key not in data:
+            key = legacy.get(key)
         if key not in data:
             continue
         value = data[key]
@@ -170,7 +182,7 @@ def material_to_dict(material, *, units="N/cm^3"):
     }
     for key, attribute, _ in _OPTIONAL_FIELDS:
         value = getattr(material, attribute, None)
-        if value is not None and not (attribute == "cohesion" and value == 0):
+        if value is not None and not (attribute == "cohesive_offset" and value == 0):
             data[key] = value
     return data
 

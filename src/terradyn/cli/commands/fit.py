@@ -82,9 +82,10 @@ def _summary(fit):
         f"terms: {len(fit.terms)}",
         f"R^2 = {fit.r_squared:.5f} (x {fit.r_squared_x:.5f}, z {fit.r_squared_z:.5f}); "
         f"RMSE = {fit.rmse / N_PER_CM3:.5f} N/cm^3",
-        f"cohesion = {fit.cohesion:.4g} Pa (std err {fit.cohesion_error:.4g} Pa, CI "
-        f"{fit.cohesion_interval[0]:.4g} to {fit.cohesion_interval[1]:.4g} Pa; extra depth "
-        f"c / alpha_z(0, 90 deg)); in the material: {fit.material.cohesion:.4g} Pa",
+        f"cohesive offset = {fit.cohesive_offset:.4g} Pa "
+        f"(std err {fit.cohesive_offset_error:.4g} Pa, CI {fit.cohesive_offset_interval[0]:.4g} "
+        f"to {fit.cohesive_offset_interval[1]:.4g} Pa; extra depth c / alpha_z(0, 90 deg)); "
+        f"in the material: {fit.material.cohesive_offset:.4g} Pa",
         f"{'term':9s} {'N/cm^3':>10s} {'std err':>10s} {'CI low':>10s} {'CI high':>10s}",
     ]
     for term in fit.terms:

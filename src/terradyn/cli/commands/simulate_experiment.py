@@ -44,9 +44,10 @@ def register(subparsers):
         "--cohesive-offset-pa",
         type=float,
         default=None,
-        help="cohesion c [Pa] in terradyn's model: extra depth c / alpha_z(0, 90 deg) on every "
-        "submerged leading element (Material.cohesion), so a cell's stress intercept is "
-        "alpha(beta, gamma) c / alpha_z(0, 90 deg); default: the law's own cohesion",
+        help="cohesive offset c [Pa] (the plate law's intercept, not a shear-test cohesion) "
+        "in terradyn's model: extra depth c / alpha_z(0, 90 deg) on every submerged leading "
+        "element (Material.cohesive_offset), so a cell's stress intercept is "
+        "alpha(beta, gamma) c / alpha_z(0, 90 deg); default: the law's own cohesive offset",
     )
     parser.add_argument("--rod-drag-n-m", type=float, default=20.0, help="rod drag per depth")
     parser.add_argument("--noise-n", type=float, default=0.05, help="sensor noise at 1 kHz")

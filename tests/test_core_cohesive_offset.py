@@ -14,7 +14,7 @@ from terradyn.kinematics import Motion
 from terradyn.stepping3d import simulate_3d
 
 COHESION = 150.0  # Pa
-LAW = dataclasses.replace(td.materials.get("li2013-generic"), cohesion=COHESION)
+LAW = dataclasses.replace(td.materials.get("li2013-generic"), cohesive_offset=COHESION)
 
 
 def test_plate_pushed_down_feels_the_offset_times_area():

@@ -1,7 +1,7 @@
-"""The cohesion of a medium from the intercepts of an alpha table.
+"""The cohesive offset of a medium from the intercepts of an alpha table.
 
 terradyn models a cohesive offset as EXTRA DEPTH (:attr:`terradyn.Material.
-cohesion`, :func:`terradyn.forces.cohesive_depth`): every submerged leading
+cohesive_offset`, :func:`terradyn.forces.cohesive_depth`): every submerged leading
 element feels the frictional stress of ``depth + c / alpha_z(0, 90 deg)``,
 the Mohr-Coulomb "attraction" ``c cot(phi)`` acting as extra overburden.  A
 plate trial's stress against depth is then a line whose intercept is the
@@ -9,7 +9,7 @@ slope times that extra depth::
 
     intercept(beta, gamma) = alpha(beta, gamma) * c / alpha_z(0, 90 deg)
 
-for both components.  :func:`fit_cohesion` estimates ``c`` by least squares
+for both components.  :func:`fit_cohesive_offset` estimates ``c`` by least squares
 of the cells' mean intercepts (x and z pooled) on ``alpha / alpha_z(0, 90
 deg)`` of the fitted law, a straight line through the origin, with the
 classical standard error ``sqrt(s^2 / sum(u^2))``, ``s^2 = RSS / (m - 1)``.
@@ -19,11 +19,11 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["fit_cohesion"]
+__all__ = ["fit_cohesive_offset"]
 
 
-def fit_cohesion(intercepts, alphas, vertical_scale):
-    """Least-squares cohesion from intercepts in the extra-depth model.
+def fit_cohesive_offset(intercepts, alphas, vertical_scale):
+    """Least-squares cohesive offset from intercepts in the extra-depth model.
 
     Parameters
     ----------
@@ -37,7 +37,7 @@ def fit_cohesion(intercepts, alphas, vertical_scale):
 
     Returns
     -------
-    cohesion, standard_error : float
+    cohesive_offset, standard_error : float
         [Pa]; NaN when the data cannot determine it (no finite intercepts,
         all slopes zero, a vertical scale that is not positive), standard
         error NaN with a single point.
@@ -46,7 +46,7 @@ def fit_cohesion(intercepts, alphas, vertical_scale):
     --------
     Two cells whose intercepts are exactly ``alpha * 300 Pa / 2e5 N/m^3``:
 
-    >>> c, se = fit_cohesion([150.0, 450.0, 300.0], [1e5, 3e5, 2e5], 2e5)
+    >>> c, se = fit_cohesive_offset([150.0, 450.0, 300.0], [1e5, 3e5, 2e5], 2e5)
     >>> round(c, 9), round(se, 9)
     (300.0, 0.0)
     """
@@ -61,15 +61,15 @@ def fit_cohesion(intercepts, alphas, vertical_scale):
     valid = np.isfinite(intercepts) & np.isfinite(alphas)
     if not (np.isfinite(scale) and scale > 0) or not valid.any():
         return float("nan"), float("nan")
-    u = alphas[valid] / scale  # extra depth per unit cohesion [m/Pa] times stress per depth
+    u = alphas[valid] / scale  # extra depth per unit cohesive_offset [m/Pa] times stress per depth
     y = intercepts[valid]
     suu = float(u @ u)
     if suu == 0:
         return float("nan"), float("nan")
-    cohesion = float(u @ y) / suu
+    cohesive_offset = float(u @ y) / suu
     count = int(valid.sum())
     if count < 2:
-        return cohesion, float("nan")
-    residual = y - cohesion * u
+        return cohesive_offset, float("nan")
+    residual = y - cohesive_offset * u
     variance = float(residual @ residual) / (count - 1)
-    return cohesion, float(np.sqrt(variance / suu))
+    return cohesive_offset, float(np.sqrt(variance / suu))
