@@ -41,14 +41,14 @@ def main(argv=None):
     parser.add_argument("--workers", type=int, default=1)
     args = parser.parse_args(argv)
     law = td.materials.get("demo-powder")
-    small = SweepSpec(FootpadFamily(), law, gammas=[np.radians(45)])
+    small = SweepSpec(FootpadFamily(), law, intrusion_angles=[np.radians(45)])
     with tempfile.TemporaryDirectory() as folder:
         start = time.perf_counter()
         sweep(small, output=os.path.join(folder, "small"), load=False, workers=args.workers)
         elapsed = time.perf_counter() - start
         print(f"7776 shapes:      {elapsed:7.1f} s, peak RSS {peak_mb():7.0f} MB")
         levels = tuple(np.arange(1, 17) * 0.001875)
-        big = SweepSpec(FootpadFamily(levels=levels), law, gammas=[np.radians(45)])
+        big = SweepSpec(FootpadFamily(levels=levels), law, intrusion_angles=[np.radians(45)])
         start = time.perf_counter()
         result = sweep(big, output=os.path.join(folder, "big"), load=False, workers=args.workers)
         rows = pq.ParquetFile(os.path.join(folder, "big", "sweep.parquet")).metadata.num_rows

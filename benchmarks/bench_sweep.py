@@ -139,7 +139,9 @@ def yardstick(family, material, gammas, depths, count):
 # ------------------------------------------------------------------ the library
 def _spec(material_name):
     material = td.materials.get(material_name)
-    return SweepSpec(default_family(), material, gammas=np.radians(GAMMAS_DEG), n_depths=N_DEPTHS)
+    return SweepSpec(
+        default_family(), material, intrusion_angles=np.radians(GAMMAS_DEG), n_depths=N_DEPTHS
+    )
 
 
 def _warm(spec):
@@ -190,7 +192,7 @@ def main(argv=None):
     spec = _spec(args.material)
     family = spec.family
     print(
-        f"default sweep: {family.size} shapes x {len(spec.gammas)} angles, "
+        f"default sweep: {family.size} shapes x {len(spec.intrusion_angles)} angles, "
         f"{spec.n_depths} depths, {family.element_count} elements/shape, shadowing on, "
         f"material {spec.material.name}, {os.cpu_count()} CPUs"
     )
@@ -209,7 +211,7 @@ def main(argv=None):
 
     count = family.size if args.loop_shapes is None else min(family.size, args.loop_shapes)
     loop_fz, geometry_time, force_time = yardstick(
-        family, spec.material, spec.gammas, spec.depths, count
+        family, spec.material, spec.intrusion_angles, spec.depths, count
     )
     scale = family.size / count
     loop_time = (geometry_time + force_time) * scale

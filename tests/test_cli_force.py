@@ -41,7 +41,7 @@ def test_force_plate_straight_down_matches_hand_calculation(capsys, tmp_path):
         "plate",
         "--width-cm",
         "3.8",
-        "--gamma-deg",
+        "--intrusion-angle-deg",
         "90",
         "--depth-cm",
         "5",
@@ -66,7 +66,7 @@ def test_force_from_csv_shape_in_cm_with_plot(capsys, tmp_path):
         "force",
         "--shape",
         str(shape),
-        "--gamma-deg",
+        "--intrusion-angle-deg",
         "90",
         "--depth-cm",
         "3",
@@ -98,14 +98,17 @@ def test_force_with_material_json(capsys, tmp_path):
 
 def test_no_shadowing_changes_u_profile_sideways(capsys, tmp_path):
     on, off = tmp_path / "on.csv", tmp_path / "off.csv"
-    assert run(capsys, "force", "--shape", "u-profile", "--gamma-deg", "0", "-o", str(on))[0] == 0
+    assert (
+        run(capsys, "force", "--shape", "u-profile", "--intrusion-angle-deg", "0", "-o", str(on))[0]
+        == 0
+    )
     assert (
         run(
             capsys,
             "force",
             "--shape",
             "u-profile",
-            "--gamma-deg",
+            "--intrusion-angle-deg",
             "0",
             "--no-shadowing",
             "-o",
@@ -125,8 +128,8 @@ def test_plot_law_writes_png(capsys, tmp_path):
 
 
 BAD = [
-    (["--gamma-deg", "95"], "--gamma-deg: expected a value in [-90, 90]"),
-    (["--gamma-deg", "nan"], "--gamma-deg: expected a finite number"),
+    (["--intrusion-angle-deg", "95"], "--intrusion-angle-deg: expected a value in [-90, 90]"),
+    (["--intrusion-angle-deg", "nan"], "--intrusion-angle-deg: expected a finite number"),
     (["--depth-cm", "0"], "--depth-cm: expected a positive depth"),
     (["--width-cm", "-1"], "--width-cm: expected a positive width"),
     (["--steps", "1"], "--steps: expected at least 2"),

@@ -29,7 +29,7 @@ def _snapshot(folder):
 @pytest.fixture()
 def spec():
     family = FootpadFamily(columns=(0.02, 0.03, 0.04), levels=(0.01, 0.02, 0.03))
-    return SweepSpec(family, POWDER, gammas=np.radians([20, 90]))
+    return SweepSpec(family, POWDER, intrusion_angles=np.radians([20, 90]))
 
 
 def test_resume_recomputes_only_missing_chunks(spec, tmp_path):
@@ -53,10 +53,12 @@ def test_a_folder_with_a_different_sweep_is_refused_and_untouched(spec, tmp_path
     folder = tmp_path / "run"
     sweep(spec, output=folder, chunk_size=4)
     before = _snapshot(folder)
-    other = SweepSpec(spec.family, td.materials.get("glass-beads"), gammas=spec.gammas)
+    other = SweepSpec(
+        spec.family, td.materials.get("glass-beads"), intrusion_angles=spec.intrusion_angles
+    )
     with pytest.raises(ValueError, match="different sweep"):
         sweep(other, output=folder)
-    deeper = SweepSpec(spec.family, POWDER, gammas=spec.gammas, max_depth=0.06)
+    deeper = SweepSpec(spec.family, POWDER, intrusion_angles=spec.intrusion_angles, max_depth=0.06)
     with pytest.raises(ValueError, match="max_depth_m"):
         sweep(deeper, output=folder)
     with pytest.raises(ValueError, match="chunk_size"):
@@ -110,7 +112,7 @@ def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path):
         str(folder),
         "--levels-cm",
         "0.5,1,1.5,2,3",
-        "--gamma-deg",
+        "--intrusion-angles-deg",
         "20,45,90",
         "--chunk-size",
         "5",
@@ -133,7 +135,7 @@ def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path):
     assert not (folder / "sweep.parquet").exists()
 
     family = FootpadFamily(levels=(0.005, 0.01, 0.015, 0.02, 0.03))
-    spec = SweepSpec(family, POWDER, gammas=np.radians([20, 45, 90]))
+    spec = SweepSpec(family, POWDER, intrusion_angles=np.radians([20, 45, 90]))
     resumed = sweep(spec, output=folder)
     assert resumed.chunks_skipped == finished  # chunk files appear whole (atomic writes)
     assert resumed.chunks_computed + resumed.chunks_skipped == 625

@@ -8,8 +8,8 @@ from scipy.integrate import trapezoid
 
 import terradyn as td
 from terradyn.design import FootpadFamily, SweepSpec, sweep
-from terradyn.design.extremes import extremes, gamma_rows, pareto_front
 from terradyn.design.kernel import translation_force_curves
+from terradyn.design.ranking import extremes, pareto_front, rows_at_angle
 from terradyn.kinematics import direction_from_intrusion_angle
 
 CM = 0.01
@@ -25,7 +25,9 @@ def small_family():
 
 @pytest.fixture(scope="module")
 def small_spec(small_family):
-    return SweepSpec(small_family, POWDER, gammas=np.radians([20, 45, 90, -30]), keep_curves=True)
+    return SweepSpec(
+        small_family, POWDER, intrusion_angles=np.radians([20, 45, 90, -30]), keep_curves=True
+    )
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +50,7 @@ def test_batched_sweep_equals_per_shape_core_calls(small_family, small_spec, sma
             corners=batch.corners[0],
             width=batch.width,
         )
-        for gamma in small_spec.gammas:
+        for gamma in small_spec.intrusion_angles:
             history = td.force_vs_depth(body, POWDER, gamma=gamma, depths=depths, shadowing=True)
             fx, fz = history.force[:, 0], history.force[:, 1]
             assert table["shape"][row] == shape
@@ -74,10 +76,12 @@ def test_batched_sweep_equals_per_shape_core_calls(small_family, small_spec, sma
 def test_shadowing_matters_at_near_horizontal_intrusion(small_family):
     # study finding: shadowing lowers force at near-horizontal intrusion; a wedge-like
     # member (deep middle) must be screened at 20 deg and not at 90 deg
-    spec_on = SweepSpec(small_family, POWDER, gammas=np.radians([20, 90]))
-    spec_off = SweepSpec(small_family, POWDER, gammas=np.radians([20, 90]), shadowing=False)
+    spec_on = SweepSpec(small_family, POWDER, intrusion_angles=np.radians([20, 90]))
+    spec_off = SweepSpec(
+        small_family, POWDER, intrusion_angles=np.radians([20, 90]), shadowing=False
+    )
     on, off = sweep(spec_on).table, sweep(spec_off).table
-    at20, at90 = gamma_rows(on, 20), gamma_rows(on, 90)
+    at20, at90 = rows_at_angle(on, np.radians(20)), rows_at_angle(on, np.radians(90))
     fz_on, fz_off = on.column("fz_N").to_numpy(), off.column("fz_N").to_numpy()
     assert np.any(np.abs(fz_on[at20] - fz_off[at20]) > 1e-6 * np.abs(fz_off[at20]))
     np.testing.assert_allclose(fz_on[at90], fz_off[at90], rtol=1e-12)
@@ -178,11 +182,11 @@ def test_extremes_and_pareto_front(small_result):
     table = small_result.table
     fz = table.column("fz_N").to_numpy()
     area = table.column("area_m2").to_numpy()
-    rows = gamma_rows(table, 45)
-    top, bottom = extremes(table, by="fz_N", k=3, gamma_deg=45)
+    rows = rows_at_angle(table, np.radians(45))
+    top, bottom = extremes(table, by="fz_N", k=3, intrusion_angle=np.radians(45))
     assert fz[top[0]] == fz[rows].max() and fz[bottom[0]] == fz[rows].min()
     assert np.all(np.diff(fz[top]) <= 0) and np.all(np.diff(fz[bottom]) >= 0)
-    front = pareto_front(table, gamma_deg=45)
+    front = pareto_front(table, intrusion_angle=np.radians(45))
     # brute force: no row at this angle dominates a front row; every other row is dominated
     for r in rows:
         dominated = np.any(
@@ -190,8 +194,8 @@ def test_extremes_and_pareto_front(small_result):
             | ((area[rows] < area[r]) & (fz[rows] >= fz[r]))
         )
         assert dominated == (r not in front)
-    with pytest.raises(ValueError, match="gamma_deg"):
-        gamma_rows(table, 33)
+    with pytest.raises(ValueError, match="intrusion_angle"):
+        rows_at_angle(table, np.radians(33))
     with pytest.raises(ValueError, match="column"):
         extremes(table, by="nope")
 
@@ -199,8 +203,8 @@ def test_extremes_and_pareto_front(small_result):
 @pytest.mark.parametrize(
     ("changes", "message"),
     [
-        ({"gammas": [np.radians(95)]}, "gammas"),
-        ({"gammas": []}, "gammas"),
+        ({"intrusion_angles": [np.radians(95)]}, "intrusion_angles"),
+        ({"intrusion_angles": []}, "intrusion_angles"),
         ({"max_depth": 0.0}, "max_depth"),
         ({"max_depth": -0.01}, "max_depth"),
         ({"n_depths": 1}, "n_depths"),
@@ -228,7 +232,7 @@ def test_mirrored_shapes_feel_mirrored_forces_when_pushed_straight_down():
     family = FootpadFamily(levels=(0.005, 0.015, 0.03), columns=(0.015, 0.03, 0.045))
     depths = family.control_depths(np.arange(family.size))
     mirror = family.index_of(depths[:, ::-1])
-    spec = SweepSpec(family, GENERIC, gammas=[np.pi / 2])
+    spec = SweepSpec(family, GENERIC, intrusion_angles=[np.pi / 2])
     table = sweep(spec).table
     fz, fx = table.column("fz_N").to_numpy(), table.column("fx_N").to_numpy()
     np.testing.assert_allclose(fz[mirror], fz, rtol=1e-12)
@@ -237,9 +241,9 @@ def test_mirrored_shapes_feel_mirrored_forces_when_pushed_straight_down():
 
 def test_splitting_the_top_edge_changes_nothing(small_family):
     gammas = np.radians([20, 90, -45])  # -45: moving up, the top edge leads
-    one = sweep(SweepSpec(small_family, POWDER, gammas=gammas)).table
+    one = sweep(SweepSpec(small_family, POWDER, intrusion_angles=gammas)).table
     six = FootpadFamily(columns=small_family.columns, levels=small_family.levels, top_elements=6)
-    split = sweep(SweepSpec(six, POWDER, gammas=gammas)).table
+    split = sweep(SweepSpec(six, POWDER, intrusion_angles=gammas)).table
     for name in ("fz_N", "fx_N", "fz_peak_N", "work_J", "area_m2", "section_m2"):
         np.testing.assert_allclose(
             split.column(name).to_numpy(), one.column(name).to_numpy(), rtol=1e-12, atol=1e-15
@@ -289,7 +293,7 @@ def test_sweep_keeps_the_materials_cohesion(small_family, tmp_path, workers):
     import dataclasses
 
     cohesive = dataclasses.replace(td.materials.get("li2013-generic"), cohesive_offset=2000.0)
-    spec = SweepSpec(small_family, cohesive, gammas=np.radians([45]), n_depths=11)
+    spec = SweepSpec(small_family, cohesive, intrusion_angles=np.radians([45]), n_depths=11)
     table = sweep(spec, output=tmp_path / "cohesive", workers=workers, chunk_size=7).table
     fz = table.column("fz_N").to_numpy()
     plain = (
@@ -297,7 +301,7 @@ def test_sweep_keeps_the_materials_cohesion(small_family, tmp_path, workers):
             SweepSpec(
                 small_family,
                 td.materials.get("li2013-generic"),
-                gammas=np.radians([45]),
+                intrusion_angles=np.radians([45]),
                 n_depths=11,
             )
         )
@@ -321,7 +325,7 @@ def test_sweep_keeps_the_materials_cohesion(small_family, tmp_path, workers):
 def test_csv_is_streamed_from_the_chunks_and_equals_the_table(small_family, tmp_path):
     import pyarrow.csv as pcsv
 
-    spec = SweepSpec(small_family, POWDER, gammas=np.radians([20, 90]), n_depths=11)
+    spec = SweepSpec(small_family, POWDER, intrusion_angles=np.radians([20, 90]), n_depths=11)
     result = sweep(spec, output=tmp_path / "s", csv=True, chunk_size=4)  # several chunks
     table = pq.read_table(tmp_path / "s" / "sweep.parquet")
     text = pcsv.read_csv(tmp_path / "s" / "sweep.csv")

@@ -14,7 +14,12 @@ import pytest
 import terradyn as td
 from terradyn.cli.main import main
 
-SMALL_GRID = ["--beta-deg=-45,0,45", "--gamma-deg=0,45,90", "--output-rate-hz", "25"]
+SMALL_GRID = [
+    "--attack-angles-deg=-45,0,45",
+    "--intrusion-angles-deg=0,45,90",
+    "--output-rate-hz",
+    "25",
+]
 
 
 @pytest.fixture(scope="module")
@@ -72,8 +77,9 @@ def test_fit_bad_manifest_writes_nothing(dataset, tmp_path, capsys):
 
 def test_fit_sparse_grid_fails_naming_terms(tmp_path, capsys):
     folder = tmp_path / "sparse"
-    assert main(["simulate-experiment", "demo-powder", "-o", str(folder), "--beta-deg", "0,30",
-                 "--gamma-deg", "90", "--output-rate-hz", "25"]) == 0  # fmt: skip
+    assert main(["simulate-experiment", "demo-powder", "-o", str(folder),
+                 "--attack-angles-deg", "0,30", "--intrusion-angles-deg", "90",
+                 "--output-rate-hz", "25"]) == 0  # fmt: skip
     capsys.readouterr()
     law = tmp_path / "law.json"
     assert main(["fit", str(folder), "-o", str(law)]) == 2
@@ -123,13 +129,13 @@ def test_validate_against_its_own_prediction(tmp_path, capsys):
     args = [
         "validate",
         str(curve),
-        "--law",
+        "--material",
         "demo-powder",
-        "--gamma-deg",
+        "--intrusion-angle-deg",
         "60",
         "--plate-length-cm",
         "2.5",
-        "--attack-deg",
+        "--attack-angle-deg",
         "30",
         "-o",
         str(tmp_path / "v"),
@@ -184,9 +190,9 @@ def test_validate_a_closed_shape_from_csv(tmp_path, capsys):
     args = [
         "validate",
         str(tmp_path / "curve.csv"),
-        "--law",
+        "--material",
         "poppy-cp",
-        "--gamma-deg",
+        "--intrusion-angle-deg",
         "45",
         "--shape-csv",
         str(tmp_path / "wedge.csv"),

@@ -53,9 +53,11 @@ def test_validation_of_an_exact_and_a_scaled_curve():
     body = td.geometry.curved_plate(chord=0.06, sagitta=0.015, width=0.038)
     depth = np.linspace(0.0, 0.05, 26)
     exact = td.force_vs_depth(body, law, gamma=math.radians(45), depths=depth).force
-    same = validate_forces(body, law, depth=depth, force=exact, gamma=math.radians(45))
+    same = validate_forces(body, law, depth=depth, force=exact, intrusion_angle=math.radians(45))
     assert same.rmse == {"fx": 0.0, "fz": 0.0} and same.r_squared["fz"] == 1.0
-    scaled = validate_forces(body, law, depth=depth, force=1.1 * exact, gamma=math.radians(45))
+    scaled = validate_forces(
+        body, law, depth=depth, force=1.1 * exact, intrusion_angle=math.radians(45)
+    )
     # hand calculation: residual 0.1 F -> RMSE = 0.1 rms(F), normalised = 0.1 rms(F) / (1.1 max F)
     fz = exact[:, 1]
     assert scaled.rmse["fz"] == pytest.approx(0.1 * np.sqrt(np.mean(fz**2)))
@@ -63,7 +65,7 @@ def test_validation_of_an_exact_and_a_scaled_curve():
         0.1 * np.sqrt(np.mean(fz**2)) / (1.1 * np.max(np.abs(fz)))
     )
     with pytest.raises(ValueError, match="force: expected shape"):
-        validate_forces(body, law, depth=depth, force=exact[:5], gamma=1.0)
+        validate_forces(body, law, depth=depth, force=exact[:5], intrusion_angle=1.0)
 
 
 def test_figures_are_made_without_a_display(tmp_path):

@@ -1,9 +1,9 @@
 """Footpad design: shape families, batched sweeps, optimisation, the study report."""
 
-from terradyn.design.extremes import extremes, gamma_rows, pareto_front
 from terradyn.design.families import FootpadFamily, default_family, enclosed_area
-from terradyn.design.optimize import OptimizationResult, evaluate, optimize
-from terradyn.design.sweep import SweepResult, SweepSpec, sweep, sweep_chunk
+from terradyn.design.optimisation import OptimizationResult, evaluate, optimize
+from terradyn.design.ranking import extremes, pareto_front, rows_at_angle
+from terradyn.design.sweeps import SweepResult, SweepSpec, sweep, sweep_chunk
 
 __all__ = [
     "FootpadFamily",
@@ -14,9 +14,9 @@ __all__ = [
     "enclosed_area",
     "evaluate",
     "extremes",
-    "gamma_rows",
     "optimize",
     "pareto_front",
+    "rows_at_angle",
     "sweep",
     "sweep_chunk",
 ]

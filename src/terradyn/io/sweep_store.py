@@ -11,7 +11,7 @@ that is not a sweep, is refused before anything is written; a folder another
 run is writing is refused by an OS file lock (``.sweep.lock``).
 
 This module stores columns (mappings of name to array) and JSON records; it
-knows nothing of what a sweep computes (:mod:`terradyn.design.sweep`).
+knows nothing of what a sweep computes (:mod:`terradyn.design.sweeps`).
 """
 
 from __future__ import annotations

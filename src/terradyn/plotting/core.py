@@ -75,7 +75,7 @@ def draw_body(axis, body, *, offset=(0.0, 0.0), leading=None, screened=None, uni
     return axis
 
 
-def force_figure(body, history, *, gamma, title=None):
+def force_figure(body, history, *, intrusion_angle, title=None):
     """Force against depth beside the intruder at its final depth.
 
     The intruder is drawn with leading elements red, screened elements
@@ -86,7 +86,7 @@ def force_figure(body, history, *, gamma, title=None):
     body : Elements
     history : ForceHistory
         From :func:`terradyn.force_vs_depth`.
-    gamma : float
+    intrusion_angle : float
         Intrusion angle [rad], for the arrow and label.
     title : str, optional
 
@@ -107,7 +107,7 @@ def force_figure(body, history, *, gamma, title=None):
     offset = (0.0, -final - float(body.lowest_height()))
     draw_body(left, body, offset=offset, leading=history.leading, screened=history.screened)
     left.axhline(0.0, color="k", linestyle="--", linewidth=1)
-    direction = np.array([np.cos(gamma), -np.sin(gamma)])
+    direction = np.array([np.cos(intrusion_angle), -np.sin(intrusion_angle)])
     centre = body.centres.mean(axis=0) + offset
     left.annotate(
         "",
@@ -117,7 +117,9 @@ def force_figure(body, history, *, gamma, title=None):
     )
     left.set_xlabel("x [cm]")
     left.set_ylabel("z [cm]")
-    left.set_title(rf"$\gamma$ = {np.degrees(gamma):.0f} deg: leading red, screened orange")
+    left.set_title(
+        rf"$\gamma$ = {np.degrees(intrusion_angle):.0f} deg: leading red, screened orange"
+    )
     if title:
         figure.suptitle(title)
     return figure

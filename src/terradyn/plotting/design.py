@@ -90,21 +90,21 @@ def plot_shapes(family, indices, *, labels=None):
     return fig
 
 
-def plot_intrusion(family, index, *, gamma, max_depth, steps=4):
+def plot_intrusion(family, index, *, intrusion_angle, max_depth, steps=4):
     """One intrusion drawn: the shape at several depths along its path."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6.5, 4.0))
     vertices = family.outline_vertices(family.control_depths([index]))[0]
     lowest = vertices[:, 1].min()
-    direction = np.array([np.cos(gamma), -np.sin(gamma)])
-    travel = max_depth / max(np.sin(gamma), 1e-9)
+    direction = np.array([np.cos(intrusion_angle), -np.sin(intrusion_angle)])
+    travel = max_depth / max(np.sin(intrusion_angle), 1e-9)
     far = vertices[:, 0].max() + travel * direction[0] + 0.01
     ax.fill_between(
         [-0.01 * _CM, far * _CM], [-(max_depth + 0.01) * _CM] * 2, 0, color="wheat", alpha=0.6, lw=0
     )
     ax.axhline(0.0, color="saddlebrown", lw=1)
     for k, depth in enumerate(np.linspace(0.0, max_depth, steps + 1)):
-        shift = (depth / max(np.sin(gamma), 1e-9)) * direction - np.array([0.0, lowest])
+        shift = (depth / max(np.sin(intrusion_angle), 1e-9)) * direction - np.array([0.0, lowest])
         v = (np.vstack([vertices, vertices[:1]]) + shift) * _CM
         alpha = 0.3 + 0.7 * k / steps
         ax.plot(v[:, 0], v[:, 1], color="tab:blue", alpha=alpha, lw=1.2)
@@ -120,20 +120,20 @@ def plot_intrusion(family, index, *, gamma, max_depth, steps=4):
     ax.set_xlabel("x [cm]")
     ax.set_ylabel("z [cm]")
     ax.set_title(
-        f"Shape {index} intruded at gamma = {np.degrees(gamma):g} deg, beta = 0 held, "
+        f"Shape {index} intruded at gamma = {np.degrees(intrusion_angle):g} deg, beta = 0 held, "
         f"to {max_depth * _CM:g} cm"
     )
     return fig
 
 
-def plot_force_depth(curves, *, gamma):
+def plot_force_depth(curves, *, intrusion_angle):
     """Fz (solid) and Fx (dashed) against depth for a few shapes.
 
     Parameters
     ----------
     curves : dict
         label -> (depths [m], fx [N], fz [N]).
-    gamma : float
+    intrusion_angle : float
         Intrusion angle [rad] (for the title).
     """
     plt = _pyplot()
@@ -145,7 +145,7 @@ def plot_force_depth(curves, *, gamma):
     ax.axhline(0, color="0.6", lw=0.6)
     ax.set_xlabel("depth of the lowest point [cm]")
     ax.set_ylabel("force [N]")
-    ax.set_title(f"Force against depth, gamma = {np.degrees(gamma):g} deg")
+    ax.set_title(f"Force against depth, gamma = {np.degrees(intrusion_angle):g} deg")
     ax.legend(fontsize=7)
     return fig
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.stats import spearmanr
 
-from terradyn.design.extremes import column, extremes, gamma_rows, pareto_front
+from terradyn.design.ranking import column, extremes, pareto_front, rows_at_angle
 
 __all__ = ["SHAPE_CLASSES", "Finding", "classify_shapes", "study_findings", "summarize_angle"]
 
@@ -88,7 +88,8 @@ class Finding:
 
 @dataclass(frozen=True)
 class AngleSummary:
-    """Extremes and statistics at one intrusion angle (rows index the table)."""
+    """Extremes and statistics at one intrusion angle (rows index the table);
+    ``gamma_deg`` is the angle as the table's column gives it [deg]."""
 
     gamma_deg: float
     top_force: np.ndarray
@@ -106,18 +107,24 @@ def _controls(table):
     return np.stack([column(table, n) for n in names], axis=1)
 
 
-def summarize_angle(table, gamma_deg, *, k=3):
-    """Extremes, Pareto front and force-area rank correlation at one angle."""
-    rows = gamma_rows(table, gamma_deg)
-    top_f, bottom_f = extremes(table, by="fz_N", k=k, gamma_deg=gamma_deg)
-    top_s, bottom_s = extremes(table, by="stress_Pa", k=k, gamma_deg=gamma_deg)
-    front = pareto_front(table, gamma_deg=gamma_deg)
+def _rows(table, gamma_deg):
+    """Rows at one value of the table's ``gamma_deg`` column [deg]."""
+    return rows_at_angle(table, np.radians(gamma_deg))
+
+
+def summarize_angle(table, intrusion_angle, *, k=3):
+    """Extremes, Pareto front and force-area rank correlation at one
+    intrusion angle [rad]."""
+    rows = rows_at_angle(table, intrusion_angle)
+    top_f, bottom_f = extremes(table, by="fz_N", k=k, intrusion_angle=intrusion_angle)
+    top_s, bottom_s = extremes(table, by="stress_Pa", k=k, intrusion_angle=intrusion_angle)
+    front = pareto_front(table, intrusion_angle=intrusion_angle)
     fz, area = column(table, "fz_N")[rows], column(table, "area_m2")[rows]
     rho = float(spearmanr(area, fz).statistic) if len(rows) > 2 else float("nan")
     chosen = np.unique(np.concatenate([top_f, bottom_f, top_s, bottom_s, front]))
     kinds = classify_shapes(_controls(table)[chosen])
     return AngleSummary(
-        float(gamma_deg),
+        float(np.round(np.degrees(intrusion_angle), 9)),
         top_f,
         bottom_f,
         top_s,
@@ -158,7 +165,7 @@ def study_findings(table, *, shadowless=None, comparison=None, comparison_name="
     # 1. flat bottom: largest stress at every gamma
     parts, agree = [], True
     for g in gammas:
-        rows = gamma_rows(table, g)
+        rows = _rows(table, g)
         best = rows[np.nanargmax(stress[rows])]
         parts.append(f"{g:g} deg: shape {int(column(table, 'shape')[best])} ({classes[best]})")
         agree &= classes[best] == "flat"
@@ -173,7 +180,7 @@ def study_findings(table, *, shadowless=None, comparison=None, comparison_name="
     # 2. flat bottom: largest force at 45 deg
     near45 = [g for g in gammas if abs(g - 45.0) <= 1e-6]
     if near45:
-        rows = gamma_rows(table, 45.0)
+        rows = _rows(table, 45.0)
         best = rows[np.nanargmax(fz[rows])]
         flat_rows = rows[classes[rows] == "flat"]
         best_flat = flat_rows[np.argmax(fz[flat_rows])] if flat_rows.size else None
@@ -208,7 +215,7 @@ def study_findings(table, *, shadowless=None, comparison=None, comparison_name="
         if not present:
             findings.append(Finding(claim, f"No {target:g} deg rows in this sweep.", None))
             continue
-        rows = gamma_rows(table, target)
+        rows = _rows(table, target)
         best = rows[np.nanargmax(fz[rows])]
         pct = _percentile_of(area[rows], area[best])
         curvy = classes[best] in ("wavy", "bowl")
@@ -221,7 +228,7 @@ def study_findings(table, *, shadowless=None, comparison=None, comparison_name="
     # 4. sharp wedges: smallest force
     parts, agree = [], True
     for g in gammas:
-        rows = gamma_rows(table, g)
+        rows = _rows(table, g)
         worst = rows[np.nanargmin(fz[rows])]
         parts.append(f"{g:g} deg: shape {int(column(table, 'shape')[worst])} ({classes[worst]})")
         agree &= classes[worst] == "wedge"
@@ -240,8 +247,8 @@ def study_findings(table, *, shadowless=None, comparison=None, comparison_name="
         other = column(shadowless, "fz_N")
         drops = {}
         for g in (low, high):
-            rows = gamma_rows(table, g)
-            ref_rows = gamma_rows(shadowless, g)
+            rows = _rows(table, g)
+            ref_rows = _rows(shadowless, g)
             if not np.array_equal(
                 column(table, "shape")[rows], column(shadowless, "shape")[ref_rows]
             ):
@@ -271,7 +278,7 @@ def study_findings(table, *, shadowless=None, comparison=None, comparison_name="
 
         def horizontal_share(t):
             g = min(gammas)
-            rows = gamma_rows(t, g)
+            rows = _rows(t, g)
             return float(np.median(np.abs(column(t, "fx_N")[rows]) / column(t, "fz_N")[rows]))
 
         ours, theirs = horizontal_share(table), horizontal_share(comparison)

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from terradyn.design.extremes import column
+from terradyn.design.ranking import column
 from terradyn.study.findings import classify_shapes, summarize_angle
 
 __all__ = ["Block", "angle_blocks", "render_html", "render_markdown"]
@@ -42,8 +42,9 @@ def _controls_text(table, row):
     return ", ".join(f"{column(table, n)[row]:g}" for n in names)
 
 
-def angle_blocks(table, *, gammas_deg, k=3, title_suffix=""):
-    """Per-angle tables of the extremes by force and by stress."""
+def angle_blocks(table, *, intrusion_angles, k=3, title_suffix=""):
+    """Per-angle tables of the extremes by force and by stress, one per
+    intrusion angle [rad]."""
     blocks = []
     shapes = column(table, "shape")
     fz, stress, area = (column(table, n) for n in ("fz_N", "stress_Pa", "area_m2"))
@@ -62,9 +63,9 @@ def angle_blocks(table, *, gammas_deg, k=3, title_suffix=""):
         "area [cm^2]",
         "stress [kPa]",
     ]
-    for gamma in gammas_deg:
-        summary = summarize_angle(table, gamma, k=k)
-        blocks.append(Block("heading", f"gamma = {gamma:g} deg{title_suffix}", 3))
+    for angle in intrusion_angles:
+        summary = summarize_angle(table, angle, k=k)
+        blocks.append(Block("heading", f"gamma = {summary.gamma_deg:g} deg{title_suffix}", 3))
         rows = []
         for label, chosen in (
             ("most force", summary.top_force),

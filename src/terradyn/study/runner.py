@@ -25,10 +25,10 @@ from pathlib import Path
 
 import numpy as np
 
-from terradyn.design.extremes import column, gamma_rows, pareto_front
 from terradyn.design.families import FootpadFamily, default_family
-from terradyn.design.optimize import optimize
-from terradyn.design.sweep import DEFAULT_GAMMAS_DEG, SweepSpec, check_folder, sweep
+from terradyn.design.optimisation import optimize
+from terradyn.design.ranking import column, pareto_front, rows_at_angle
+from terradyn.design.sweeps import DEFAULT_INTRUSION_ANGLES, SweepSpec, check_folder, sweep
 from terradyn.io.atomic import write_text_atomic
 from terradyn.study.findings import classify_shapes, study_findings
 from terradyn.study.report import Block, angle_blocks, render_html, render_markdown
@@ -67,12 +67,17 @@ class StudyResult:
     timings: dict = field(default_factory=dict)
 
 
+def _rows(table, gamma_deg):
+    """Rows at one value of the table's ``gamma_deg`` column [deg]."""
+    return rows_at_angle(table, np.radians(gamma_deg))
+
+
 def _sample_shapes(table, family):
     """Three shapes to draw: most stress, least force (lowest angle), most force
     (highest angle); others fill in when these coincide."""
     gammas = sorted(set(column(table, "gamma_deg").tolist()))
     shapes, fz, stress = column(table, "shape"), column(table, "fz_N"), column(table, "stress_Pa")
-    low, high = gamma_rows(table, gammas[0]), gamma_rows(table, gammas[-1])
+    low, high = _rows(table, gammas[0]), _rows(table, gammas[-1])
     chosen = [
         int(shapes[high[np.nanargmax(stress[high])]]),
         int(shapes[low[np.nanargmin(fz[low])]]),
@@ -91,7 +96,7 @@ def run_study(
     material=DEFAULT_MATERIAL,
     comparison=DEFAULT_COMPARISON,
     family=None,
-    gammas_deg=DEFAULT_GAMMAS_DEG,
+    intrusion_angles=DEFAULT_INTRUSION_ANGLES,
     max_depth=0.05,
     n_depths=101,
     k=3,
@@ -110,8 +115,8 @@ def run_study(
         Main and comparison laws (preset name or material JSON file).
     family : FootpadFamily, optional
         Default: :func:`~terradyn.design.default_family`.
-    gammas_deg : sequence of float
-        Intrusion angles [deg] in [-90, 90].
+    intrusion_angles : sequence of float
+        Intrusion angles [rad] in [-pi/2, pi/2] (default 20, 45 and 90 deg).
     max_depth : float
         Final depth [m].
     n_depths : int
@@ -142,10 +147,12 @@ def run_study(
 
     main_material = materials.resolve(material)
     other_material = materials.resolve(comparison)
-    gammas = np.radians(np.asarray(gammas_deg, dtype=float))
-    spec = SweepSpec(family, main_material, gammas=gammas, max_depth=max_depth, n_depths=n_depths)
+    gammas = np.asarray(intrusion_angles, dtype=float)
+    spec = SweepSpec(
+        family, main_material, intrusion_angles=gammas, max_depth=max_depth, n_depths=n_depths
+    )
     other_spec = SweepSpec(
-        family, other_material, gammas=gammas, max_depth=max_depth, n_depths=n_depths
+        family, other_material, intrusion_angles=gammas, max_depth=max_depth, n_depths=n_depths
     )
     directory = Path(output)
     comparison_dir = directory / "comparison"
@@ -173,7 +180,7 @@ def run_study(
         SweepSpec(
             family,
             main_material,
-            gammas=extreme_gammas,
+            intrusion_angles=extreme_gammas,
             max_depth=max_depth,
             n_depths=n_depths,
             shadowing=False,
@@ -194,17 +201,17 @@ def run_study(
         start = time.perf_counter()
         budget = float(np.median(column(table, "area_m2")))
         best = {}
-        for gamma, gamma_deg in zip(gammas, spec.gammas_deg, strict=True):
+        for gamma, gamma_deg in zip(gammas, spec.intrusion_angles_deg, strict=True):
             best[gamma_deg] = optimize(
                 family,
                 main_material,
-                gammas=(float(gamma),),
+                intrusion_angles=(float(gamma),),
                 metric="force",
                 area_budget=budget,
                 max_depth=max_depth,
                 n_depths=n_depths,
                 seed=0,
-                maxiter=60,
+                max_iterations=60,
             )
         timings["optimize_s"] = time.perf_counter() - start
 
@@ -239,19 +246,21 @@ def run_study(
     save("sample_shapes", figures_module.plot_shapes(family, samples, labels=labels))
     save(
         "intrusion",
-        figures_module.plot_intrusion(family, samples[-1], gamma=curve_gamma, max_depth=max_depth),
+        figures_module.plot_intrusion(
+            family, samples[-1], intrusion_angle=curve_gamma, max_depth=max_depth
+        ),
     )
-    save("force_depth", figures_module.plot_force_depth(curves, gamma=curve_gamma))
+    save("force_depth", figures_module.plot_force_depth(curves, intrusion_angle=curve_gamma))
     # the figures take plain arrays: plotting sits below the study and knows no table
     columns = {name: column(table, name) for name in ("shape", "area_m2", "fz_N", "stress_Pa")}
-    rows = {gamma_deg: gamma_rows(table, gamma_deg) for gamma_deg in gammas_list}
+    rows = {gamma_deg: _rows(table, gamma_deg) for gamma_deg in gammas_list}
     fronts = {
-        gamma_deg: pareto_front(table, gamma_deg=gamma_deg, force="fz_N")
+        gamma_deg: pareto_front(table, intrusion_angle=np.radians(gamma_deg), force="fz_N")
         for gamma_deg in gammas_list
     }
     other_fz = column(other_table, "fz_N")
     pairs = {
-        gamma_deg: (columns["fz_N"][rows[gamma_deg]], other_fz[gamma_rows(other_table, gamma_deg)])
+        gamma_deg: (columns["fz_N"][rows[gamma_deg]], other_fz[_rows(other_table, gamma_deg)])
         for gamma_deg in gammas_list
     }
     save(
@@ -399,17 +408,20 @@ def _blocks(
         )
     )
     blocks.append(Block("heading", f"Extremes per angle ({spec.material.name})", 2))
-    blocks += angle_blocks(table, gammas_deg=gammas_list, k=k)
+    blocks += angle_blocks(table, intrusion_angles=spec.intrusion_angles, k=k)
     blocks.append(Block("heading", f"Extremes per angle ({other_spec.material.name})", 2))
     blocks += angle_blocks(
-        other_table, gammas_deg=gammas_list, k=1, title_suffix=f" ({other_spec.material.name})"
+        other_table,
+        intrusion_angles=spec.intrusion_angles,
+        k=1,
+        title_suffix=f" ({other_spec.material.name})",
     )
     from scipy.stats import spearmanr
 
     parts = []
     for g in gammas_list:
-        a = column(table, "fz_N")[gamma_rows(table, g)]
-        b = column(other_table, "fz_N")[gamma_rows(other_table, g)]
+        a = column(table, "fz_N")[_rows(table, g)]
+        b = column(other_table, "fz_N")[_rows(other_table, g)]
         parts.append(f"{g:g} deg: {float(spearmanr(a, b).statistic):+.2f}")
     blocks.append(
         Block(

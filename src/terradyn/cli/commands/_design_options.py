@@ -60,9 +60,9 @@ def _number_list(text, name):
     return values
 
 
-def gamma_list(text):
+def angle_list(text):
     """``"20,45,90"`` -> [20.0, 45.0, 90.0], each in [-90, 90] deg."""
-    values = _number_list(text, "--gamma-deg")
+    values = _number_list(text, "--intrusion-angles-deg")
     bad = [v for v in values if abs(v) > 90]
     if bad:
         raise argparse.ArgumentTypeError(f"expected intrusion angles in [-90, 90] deg, got {bad}")
@@ -180,14 +180,14 @@ def family_from_args(args):
     )
 
 
-def add_intrusion_options(parser, *, gammas="20,45,90"):
+def add_intrusion_options(parser, *, intrusion_angles_deg="20,45,90"):
     """Angles, final depth, depth samples and the law."""
     parser.add_argument(
-        "--gamma-deg",
-        type=gamma_list,
-        default=gamma_list(gammas),
-        help=f"intrusion angles [deg], comma-separated (default {gammas}); a list that "
-        "starts with a negative angle is written --gamma-deg=-30,45",
+        "--intrusion-angles-deg",
+        type=angle_list,
+        default=angle_list(intrusion_angles_deg),
+        help=f"intrusion angles [deg], comma-separated (default {intrusion_angles_deg}); a "
+        "list that starts with a negative angle is written --intrusion-angles-deg=-30,45",
     )
     parser.add_argument(
         "--depth-cm",

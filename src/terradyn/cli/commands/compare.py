@@ -21,8 +21,8 @@ def register(subparsers):
         "and a CSV.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    parser.add_argument("first", metavar="LAW", help="preset name or material JSON")
-    parser.add_argument("second", metavar="LAW", help="preset name or material JSON")
+    parser.add_argument("first", metavar="MATERIAL", help="preset name or material JSON")
+    parser.add_argument("second", metavar="MATERIAL", help="preset name or material JSON")
     parser.add_argument("-o", "--output", metavar="DIR", help="folder for figures and CSV")
     parser.set_defaults(handler=run)
 
@@ -45,8 +45,8 @@ def _table(first, second):
 
 
 def run(args):
-    first = materials.resolve(args.first, argument="first LAW")
-    second = materials.resolve(args.second, argument="second LAW")
+    first = materials.resolve(args.first, argument="first MATERIAL")
+    second = materials.resolve(args.second, argument="second MATERIAL")
     text = _table(first, second)
     if args.output:
         from terradyn.plotting import fitting as figures

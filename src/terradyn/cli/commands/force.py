@@ -74,7 +74,7 @@ def register(subparsers):
         help="for a CSV shape: closed outline or thin open polyline",
     )
     parser.add_argument(
-        "--n-elements",
+        "--elements",
         type=int,
         default=None,
         help="for a CSV shape: resample to this many elements",
@@ -85,13 +85,13 @@ def register(subparsers):
         help=f"preset ({', '.join(materials.names())}) or material JSON file",
     )
     parser.add_argument(
-        "--beta-deg",
+        "--attack-angle-deg",
         type=float,
         default=0.0,
         help="attack angle: the body is turned counter-clockwise by beta [deg]",
     )
     parser.add_argument(
-        "--gamma-deg",
+        "--intrusion-angle-deg",
         type=float,
         default=90.0,
         help="intrusion angle in [-90, 90] deg; 90 is straight down",
@@ -106,10 +106,12 @@ def register(subparsers):
 
 
 def run(args):
-    beta = np.radians(_finite(args.beta_deg, "--beta-deg"))
-    gamma_deg = _finite(args.gamma_deg, "--gamma-deg")
+    beta = np.radians(_finite(args.attack_angle_deg, "--attack-angle-deg"))
+    gamma_deg = _finite(args.intrusion_angle_deg, "--intrusion-angle-deg")
     if not -90.0 <= gamma_deg <= 90.0:
-        raise CommandError(f"--gamma-deg: expected a value in [-90, 90], got {gamma_deg:g}")
+        raise CommandError(
+            f"--intrusion-angle-deg: expected a value in [-90, 90], got {gamma_deg:g}"
+        )
     depth = _finite(args.depth_cm, "--depth-cm") * CM
     if depth <= 0:
         raise CommandError(f"--depth-cm: expected a positive depth, got {args.depth_cm:g}")
@@ -127,7 +129,7 @@ def run(args):
     if Path(args.shape).suffix.lower() == ".csv" or Path(args.shape).is_file():
         points = read_points(args.shape)
         build = geometry.outline if args.profile == "closed" else geometry.polyline
-        body = build(points, width=width, n_elements=args.n_elements)
+        body = build(points, width=width, n_elements=args.elements)
     else:
         body = builtin_shape(args.shape, width=width)
     body = body.transformed(angle=beta)
@@ -156,8 +158,8 @@ def run(args):
         figure = force_figure(
             body,
             history,
-            gamma=gamma,
-            title=f"{args.shape} in {material.name}, beta = {args.beta_deg:g} deg",
+            intrusion_angle=gamma,
+            title=f"{args.shape} in {material.name}, beta = {args.attack_angle_deg:g} deg",
         )
         save(figure, args.plot)
     write_text_atomic(output, buffer.getvalue())

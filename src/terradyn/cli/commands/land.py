@@ -73,7 +73,12 @@ def register(subparsers):
     pad.add_argument("--length-cm", type=float, help="box length (x)")
     pad.add_argument("--width-cm", type=float, help="box width (y)")
     pad.add_argument("--mesh", type=Path, help="mesh file (STL, OBJ, PLY) for --pad mesh")
-    pad.add_argument("--mesh-unit", choices=("m", "cm", "mm"), default="m")
+    pad.add_argument(
+        "--mesh-unit",
+        choices=("m", "cm", "mm"),
+        default="m",
+        help="length unit of the --mesh file's coordinates (default m)",
+    )
     pad.add_argument(
         "--profile-csv",
         type=Path,
@@ -91,7 +96,7 @@ def register(subparsers):
     )
     leg = parser.add_argument_group("leg and touchdown")
     leg.add_argument("--mass-kg", type=float, required=True, help="mass carried by the leg")
-    leg.add_argument("--speed-m-s", type=float, default=1.0, help="touchdown speed (1)")
+    leg.add_argument("--speed-m-per-s", type=float, default=1.0, help="touchdown speed (1)")
     leg.add_argument(
         "--angle-deg",
         type=float,
@@ -103,9 +108,7 @@ def register(subparsers):
         default="earth",
         help="earth, mars, moon, titan, europa, enceladus or a value in m/s^2",
     )
-    leg.add_argument(
-        "--crush-force-N", dest="crush_force_n", type=float, help="crushable stroke yield force"
-    )
+    leg.add_argument("--crush-force-n", type=float, help="crushable stroke yield force")
     leg.add_argument("--stroke-cm", type=float, default=0.0, help="crushable stroke length")
     medium = parser.add_argument_group("medium")
     medium.add_argument(
@@ -119,7 +122,7 @@ def register(subparsers):
         default=False,
         help="add the dynamic-RFT inertial term (default --no-inertia)",
     )
-    medium.add_argument("--density-kg-m3", type=float, help="bulk density (for --inertia)")
+    medium.add_argument("--density-kg-per-m3", type=float, help="bulk density (for --inertia)")
     medium.add_argument("--inertia-coefficient", type=float, help="lambda (for --inertia)")
     out = parser.add_argument_group("output")
     out.add_argument("--json", action="store_true", help="print one JSON object")
@@ -135,7 +138,7 @@ def register(subparsers):
         default="earth,mars,moon",
         help="comma-separated names or values (earth,mars,moon)",
     )
-    compare.add_argument("--speeds-m-s", type=_numbers, help="comma-separated speeds")
+    compare.add_argument("--speeds-m-per-s", type=_numbers, help="comma-separated speeds")
     compare.add_argument("--table-csv", type=Path, help="write the comparison table as CSV")
     parser.set_defaults(handler=run)
 
@@ -202,13 +205,13 @@ def _material(args):
     material = materials.resolve(args.material, argument="--material")
 
     changes = {}
-    if args.density_kg_m3 is not None:
-        changes["density"] = args.density_kg_m3
+    if args.density_kg_per_m3 is not None:
+        changes["density"] = args.density_kg_per_m3
     if args.inertia_coefficient is not None:
         changes["inertia_coefficient"] = args.inertia_coefficient
     material = dataclasses.replace(material, **changes) if changes else material
     if args.inertia:
-        for field, option in (("density", "--density-kg-m3"),
+        for field, option in (("density", "--density-kg-per-m3"),
                               ("inertia_coefficient", "--inertia-coefficient")):  # fmt: skip
             if getattr(material, field) is None:
                 raise CommandError(
@@ -220,7 +223,7 @@ def _material(args):
 
 def _velocity(speed, angle_deg):
     if not np.isfinite(speed) or speed < 0:
-        raise CommandError(f"--speed-m-s: expected a speed >= 0, got {speed}")
+        raise CommandError(f"--speed-m-per-s: expected a speed >= 0, got {speed}")
     if not np.isfinite(angle_deg) or not -90 < angle_deg < 90:
         raise CommandError(f"--angle-deg: expected an angle in (-90, 90) degrees, got {angle_deg}")
     angle = np.radians(angle_deg)
@@ -268,7 +271,7 @@ def _report_warnings(caught):
 def run(args):
     if args.compare:
         return _run_compare(args)
-    for option in ("diameters_cm", "speeds_m_s", "table_csv"):
+    for option in ("diameters_cm", "speeds_m_per_s", "table_csv"):
         if getattr(args, option) is not None:
             flag = "--" + option.replace("_", "-")
             raise CommandError(f"{flag}: only with --compare")
@@ -276,7 +279,7 @@ def run(args):
     material = _material(args)
     gravity = surface_gravity(args.gravity)
     caught = []
-    result = _land(args, pad, material, gravity, args.speed_m_s, caught)
+    result = _land(args, pad, material, gravity, args.speed_m_per_s, caught)
     if args.history_csv is not None:
         _write_history(args.history_csv, result)
     if args.figure is not None:
@@ -287,7 +290,7 @@ def run(args):
     summary.update(
         pad=label,
         mass_kg=args.mass_kg,
-        speed_m_s=args.speed_m_s,
+        speed_m_s=args.speed_m_per_s,
         angle_deg=args.angle_deg,
         material=material.name,
         warnings=list(dict.fromkeys(caught)),
@@ -331,7 +334,7 @@ def _run_compare(args):
     ]
     if not gravities:
         raise CommandError("--gravities: expected at least one name or value")
-    speeds = args.speeds_m_s or [args.speed_m_s]
+    speeds = args.speeds_m_per_s or [args.speed_m_per_s]
     material = _material(args)
     from tqdm import tqdm
 

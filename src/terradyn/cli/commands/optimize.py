@@ -25,7 +25,7 @@ def register(subparsers):
         description=__doc__.splitlines()[0].split(": ", 1)[1],
     )
     add_family_options(parser)
-    add_intrusion_options(parser, gammas="90")
+    add_intrusion_options(parser, intrusion_angles_deg="90")
     parser.add_argument(
         "--metric",
         choices=("force", "stress"),
@@ -39,8 +39,18 @@ def register(subparsers):
         help="largest contact area allowed [cm^2]",
     )
     parser.add_argument("--seed", type=int, default=0, help="optimiser seed (default 0)")
-    parser.add_argument("--maxiter", type=positive_int("--maxiter"), default=100)
-    parser.add_argument("--popsize", type=positive_int("--popsize"), default=15)
+    parser.add_argument(
+        "--max-iterations",
+        type=positive_int("--max-iterations"),
+        default=100,
+        help="generations of differential evolution at most (default 100)",
+    )
+    parser.add_argument(
+        "--population-size",
+        type=positive_int("--population-size"),
+        default=15,
+        help="population per free depth, SciPy's popsize (default 15)",
+    )
     parser.add_argument(
         "-o", "--output", default=None, metavar="FILE.json", help="also write the result as JSON"
     )
@@ -58,14 +68,14 @@ def run(args):
     result = optimize(
         family,
         material,
-        gammas=tuple(np.radians(args.gamma_deg)),
+        intrusion_angles=tuple(np.radians(args.intrusion_angles_deg)),
         metric=args.metric,
         area_budget=budget,
         max_depth=args.depth_cm * CM,
         n_depths=args.depth_samples,
         seed=args.seed,
-        maxiter=args.maxiter,
-        popsize=args.popsize,
+        max_iterations=args.max_iterations,
+        population_size=args.population_size,
     )
     unit, scale = ("N", 1.0) if args.metric == "force" else ("kPa", 1e3)
     depths = ", ".join(f"{d / CM:.3f}" for d in result.control_depths)
@@ -87,7 +97,7 @@ def run(args):
     if args.output is not None:
         record = {
             "metric": result.metric,
-            "gammas_deg": [float(g) for g in np.degrees(result.gammas)],
+            "gammas_deg": [float(g) for g in np.degrees(result.intrusion_angles)],
             "material": material.name,
             "control_depths_cm": (result.control_depths / CM).tolist(),
             "value": result.value,

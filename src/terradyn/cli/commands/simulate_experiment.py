@@ -26,19 +26,20 @@ def register(subparsers):
         "simulate-experiment",
         help="write a virtual plate-experiment dataset made from a known law",
         description="Run the powder study's plate protocol (plate 2.5 x 3.8 cm, 1 cm/s, 3 repeats, "
-        "container filled to 17 cm, drags at 3, 6, 9 cm) on LAW and write a dataset folder in the "
+        "container filled to 17 cm, drags at 3, 6, 9 cm) on MATERIAL and write a dataset folder in "
+        "the "
         "format read by 'terradyn fit' (docs/experiments.md). "
         "The data are SYNTHETIC and marked so.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    parser.add_argument("law", metavar="LAW", help="preset name or material JSON")
+    parser.add_argument("material", metavar="MATERIAL", help="preset name or material JSON")
     parser.add_argument("-o", "--output", required=True, help="dataset folder to write")
     parser.add_argument(
-        "--beta-deg",
+        "--attack-angles-deg",
         default="-60,-30,0,30,60,90",
-        help="attack angles (write --beta-deg=-60,... when the list starts with a minus)",
+        help="attack angles (write --attack-angles-deg=-60,... when the list starts with a minus)",
     )
-    parser.add_argument("--gamma-deg", default="0,30,60,90", help="intrusion angles")
+    parser.add_argument("--intrusion-angles-deg", default="0,30,60,90", help="intrusion angles")
     parser.add_argument("--repeats", type=int, default=3, help="plate trials per cell")
     parser.add_argument(
         "--cohesive-offset-pa",
@@ -49,7 +50,7 @@ def register(subparsers):
         "element (Material.cohesive_offset), so a cell's stress intercept is "
         "alpha(beta, gamma) c / alpha_z(0, 90 deg); default: the law's own cohesive offset",
     )
-    parser.add_argument("--rod-drag-n-m", type=float, default=20.0, help="rod drag per depth")
+    parser.add_argument("--rod-drag-n-per-m", type=float, default=20.0, help="rod drag per depth")
     parser.add_argument("--noise-n", type=float, default=0.05, help="sensor noise at 1 kHz")
     parser.add_argument("--repeat-scatter", type=float, default=0.05, help="relative scatter")
     parser.add_argument("--surface-layer-cm", type=float, default=2.0, help="0 turns it off")
@@ -61,20 +62,20 @@ def register(subparsers):
 
 
 def run(args):
-    law = materials.resolve(args.law, argument="LAW")
+    law = materials.resolve(args.material, argument="MATERIAL")
     output = Path(args.output)
     if output.exists() and not args.overwrite and (not output.is_dir() or any(output.iterdir())):
         raise ValueError(f"-o/--output: {output} exists and is not empty (use --overwrite)")
     protocol = experiments.StudyProtocol(
-        attack_angles=_angles(args.beta_deg, "--beta-deg"),
-        intrusion_angles=_angles(args.gamma_deg, "--gamma-deg"),
+        attack_angles=_angles(args.attack_angles_deg, "--attack-angles-deg"),
+        intrusion_angles=_angles(args.intrusion_angles_deg, "--intrusion-angles-deg"),
         repeats=args.repeats,
     )
     data = experiments.simulate_experiment(
         law,
         protocol=protocol,
         cohesive_offset=args.cohesive_offset_pa,
-        rod_drag=args.rod_drag_n_m,
+        rod_drag=args.rod_drag_n_per_m,
         noise=args.noise_n,
         repeat_scatter=args.repeat_scatter,
         surface_layer=args.surface_layer_cm * CM,

@@ -29,8 +29,18 @@ def register(subparsers):
     parser.add_argument(
         "--comparison", default="glass-beads", help="comparison law (default glass-beads)"
     )
-    parser.add_argument("--workers", type=positive_int("--workers"), default=1)
-    parser.add_argument("--scheduler", default=None, metavar="ADDRESS")
+    parser.add_argument(
+        "--workers",
+        type=positive_int("--workers"),
+        default=1,
+        help="local worker processes for the sweeps (default 1)",
+    )
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="Dask distributed scheduler address for the sweeps, e.g. tcp://host:8786",
+    )
     parser.add_argument(
         "--top",
         type=positive_int("--top"),

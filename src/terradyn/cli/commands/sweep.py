@@ -73,7 +73,7 @@ def run(args):
     spec = SweepSpec(
         family,
         material,
-        gammas=np.radians(args.gamma_deg),
+        intrusion_angles=np.radians(args.intrusion_angles_deg),
         max_depth=args.depth_cm * CM,
         n_depths=args.depth_samples,
         shadowing=not args.no_shadowing,
@@ -95,16 +95,16 @@ def run(args):
         result.directory / "sweep.parquet", columns=["shape", "gamma_deg", "fz_N", "stress_Pa"]
     )
     print(
-        f"sweep: {family.size} shapes x {len(spec.gammas)} angles -> "
+        f"sweep: {family.size} shapes x {len(spec.intrusion_angles)} angles -> "
         f"{result.directory / 'sweep.parquet'} ({table.num_rows} rows; chunks: "
         f"{result.chunks_computed} computed, {result.chunks_skipped} reused)"
     )
     print(f"material: {material.name} ({material.notes})")
     shapes, fz = table.column("shape").to_numpy(), table.column("fz_N").to_numpy()
     stress = table.column("stress_Pa").to_numpy()
-    for gamma in spec.gammas_deg:
-        top, _ = extremes(table, by="fz_N", k=args.top, gamma_deg=gamma)
-        best_stress, _ = extremes(table, by="stress_Pa", k=args.top, gamma_deg=gamma)
+    for angle, gamma in zip(spec.intrusion_angles, spec.intrusion_angles_deg, strict=True):
+        top, _ = extremes(table, by="fz_N", k=args.top, intrusion_angle=angle)
+        best_stress, _ = extremes(table, by="stress_Pa", k=args.top, intrusion_angle=angle)
         forces = ", ".join(f"{int(shapes[r])} ({fz[r]:.4g} N)" for r in top)
         stresses = ", ".join(f"{int(shapes[r])} ({stress[r] / 1e3:.4g} kPa)" for r in best_stress)
         print(f"gamma {gamma:g} deg: most force {forces}; most stress {stresses}")

@@ -27,16 +27,18 @@ def register(subparsers):
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     parser.add_argument("measured", metavar="CSV", help="measured force-depth curve")
-    parser.add_argument("--law", required=True, help="preset name or material JSON")
-    parser.add_argument("--gamma-deg", type=float, required=True, help="intrusion angle")
+    parser.add_argument("--material", required=True, help="preset name or material JSON")
+    parser.add_argument("--intrusion-angle-deg", type=float, required=True, help="intrusion angle")
     shape = parser.add_mutually_exclusive_group(required=True)
     shape.add_argument("--shape-csv", help="body points, header x_cm,z_cm (or x_m,z_m)")
     shape.add_argument("--plate-length-cm", type=float, help="a flat plate of this length")
     parser.add_argument("--closed", action="store_true", help="--shape-csv is a closed outline")
     parser.add_argument(
-        "--n-elements", type=int, default=60, help="elements the --shape-csv body is cut into"
+        "--elements", type=int, default=60, help="elements the --shape-csv body is cut into"
     )
-    parser.add_argument("--attack-deg", type=float, default=0.0, help="attack angle of the plate")
+    parser.add_argument(
+        "--attack-angle-deg", type=float, default=0.0, help="attack angle of the plate"
+    )
     parser.add_argument("--width-cm", type=float, default=3.8, help="out-of-plane width")
     parser.add_argument("--no-shadowing", action="store_true", help="turn shadowing off")
     parser.add_argument("-o", "--output", metavar="DIR", help="folder for figure and CSV")
@@ -49,13 +51,13 @@ def _body(args):
         return geometry.plate(
             length=args.plate_length_cm * CM,
             width=width,
-            attack_angle=math.radians(args.attack_deg),
+            attack_angle=math.radians(args.attack_angle_deg),
         )
     points = read_points(args.shape_csv)
-    if args.n_elements < 1:
-        raise ValueError(f"--n-elements: expected a positive count, got {args.n_elements}")
+    if args.elements < 1:
+        raise ValueError(f"--elements: expected a positive count, got {args.elements}")
     builder = geometry.outline if args.closed else geometry.polyline
-    return builder(points, width=width, n_elements=args.n_elements)
+    return builder(points, width=width, n_elements=args.elements)
 
 
 def _prediction_csv(result):
@@ -72,9 +74,11 @@ def _prediction_csv(result):
 
 
 def run(args):
-    if not math.isfinite(args.gamma_deg) or not -90 <= args.gamma_deg <= 90:
-        raise ValueError(f"--gamma-deg: expected an angle in [-90, 90], got {args.gamma_deg}")
-    law = materials.resolve(args.law, argument="--law")
+    if not math.isfinite(args.intrusion_angle_deg) or not -90 <= args.intrusion_angle_deg <= 90:
+        raise ValueError(
+            f"--intrusion-angle-deg: expected an angle in [-90, 90], got {args.intrusion_angle_deg}"
+        )
+    law = materials.resolve(args.material, argument="--material")
     body = _body(args)
     depth, force = read_force_curve(args.measured)
     result = validate_forces(
@@ -82,7 +86,7 @@ def run(args):
         law,
         depth=depth,
         force=force,
-        gamma=math.radians(args.gamma_deg),
+        intrusion_angle=math.radians(args.intrusion_angle_deg),
         shadowing=not args.no_shadowing,
     )
     if args.output:
@@ -91,7 +95,7 @@ def run(args):
 
         with report_folder(args.output) as folder:
             (folder / "prediction.csv").write_text(_prediction_csv(result), encoding="utf-8")
-            title = f"{args.measured} vs {law.name}, gamma = {args.gamma_deg:g} deg"
+            title = f"{args.measured} vs {law.name}, gamma = {args.intrusion_angle_deg:g} deg"
             save(figures.plot_validation(result, title=title), folder / "validation.png")
     for name in ("fx", "fz"):
         print(

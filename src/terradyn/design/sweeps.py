@@ -40,7 +40,7 @@ in ``workers`` local processes, or on a Dask distributed cluster
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -56,7 +56,7 @@ from terradyn.kinematics import direction_from_intrusion_angle
 from terradyn.material import Material
 
 __all__ = [
-    "DEFAULT_GAMMAS_DEG",
+    "DEFAULT_INTRUSION_ANGLES",
     "MANIFEST_NAME",
     "TABLE_NAME",
     "SweepResult",
@@ -66,8 +66,8 @@ __all__ = [
     "sweep_chunk",
 ]
 
-#: intrusion angles of the powder study's footpad sweep [deg]
-DEFAULT_GAMMAS_DEG = (20.0, 45.0, 90.0)
+#: intrusion angles of the powder study's footpad sweep (20, 45, 90 deg) [rad]
+DEFAULT_INTRUSION_ANGLES = tuple(float(v) for v in np.radians((20.0, 45.0, 90.0)))
 
 
 @dataclass(frozen=True)
@@ -78,7 +78,7 @@ class SweepSpec:
     ----------
     family : FootpadFamily
     material : Material
-    gammas : tuple of float
+    intrusion_angles : tuple of float
         Intrusion angles [rad] in [-pi/2, pi/2].
     max_depth : float
         Final depth of each shape's lowest point [m], > 0.
@@ -91,7 +91,7 @@ class SweepSpec:
 
     family: FootpadFamily
     material: Material
-    gammas: tuple = field(default_factory=lambda: tuple(np.radians(DEFAULT_GAMMAS_DEG)))
+    intrusion_angles: tuple = DEFAULT_INTRUSION_ANGLES
     max_depth: float = 0.05
     n_depths: int = 101
     shadowing: bool = True
@@ -102,17 +102,21 @@ class SweepSpec:
             raise TypeError(f"family: expected a FootpadFamily, got {type(self.family).__name__}")
         if not isinstance(self.material, Material):
             raise TypeError(f"material: expected a Material, got {type(self.material).__name__}")
-        gammas = np.atleast_1d(np.asarray(self.gammas, dtype=float))
+        gammas = np.atleast_1d(np.asarray(self.intrusion_angles, dtype=float))
         if gammas.ndim != 1 or gammas.size == 0:
-            raise ValueError(f"gammas: expected a non-empty list of angles [rad], got {gammas}")
+            raise ValueError(
+                f"intrusion_angles: expected a non-empty list of angles [rad], got {gammas}"
+            )
         bad = ~np.isfinite(gammas) | (np.abs(gammas) > np.pi / 2 + 1e-12)
         if np.any(bad):
             raise ValueError(
-                "gammas: expected intrusion angles in [-90, 90] deg, got "
+                "intrusion_angles: expected angles in [-90, 90] deg, got "
                 f"{np.degrees(gammas[bad]).round(6).tolist()} deg"
             )
         if len(set(gammas.tolist())) != gammas.size:
-            raise ValueError(f"gammas: repeated angles in {np.degrees(gammas).round(6).tolist()}")
+            raise ValueError(
+                f"intrusion_angles: repeated angles in {np.degrees(gammas).round(6).tolist()}"
+            )
         max_depth = float(self.max_depth)
         if not np.isfinite(max_depth) or max_depth <= 0:
             raise ValueError(f"max_depth: expected a positive final depth [m], got {max_depth}")
@@ -120,7 +124,7 @@ class SweepSpec:
             raise TypeError(f"n_depths: expected an integer, got {self.n_depths!r}")
         if int(self.n_depths) < 2:
             raise ValueError(f"n_depths: expected at least 2 depth samples, got {self.n_depths}")
-        object.__setattr__(self, "gammas", tuple(float(g) for g in gammas))
+        object.__setattr__(self, "intrusion_angles", tuple(float(g) for g in gammas))
         object.__setattr__(self, "max_depth", max_depth)
         object.__setattr__(self, "n_depths", int(self.n_depths))
         object.__setattr__(self, "shadowing", bool(self.shadowing))
@@ -132,16 +136,16 @@ class SweepSpec:
         return np.linspace(0.0, self.max_depth, self.n_depths)
 
     @property
-    def gammas_deg(self):
+    def intrusion_angles_deg(self):
         """Intrusion angles [deg], rounded to 1e-9 deg (as in the table)."""
-        return tuple(float(v) for v in np.round(np.degrees(self.gammas), 9))
+        return tuple(float(v) for v in np.round(np.degrees(self.intrusion_angles), 9))
 
     def to_dict(self):
         """JSON-ready record of the sweep (the manifest's ``sweep`` entry)."""
         return {
             "family": self.family.to_dict(),
             "material": material_to_dict(self.material),
-            "gammas_rad": list(self.gammas),
+            "gammas_rad": list(self.intrusion_angles),
             "max_depth_m": self.max_depth,
             "n_depths": self.n_depths,
             "shadowing": self.shadowing,
@@ -178,13 +182,13 @@ class SweepResult:
 
 @dataclass(frozen=True)
 class _Job:
-    """What a worker needs of a spec.  ``law`` is the whole Material (it
+    """What a worker needs of a spec.  ``material`` is the whole Material (it
     pickles), so that its cohesive offset reaches the kernel."""
 
     family: FootpadFamily
-    law: object
-    gammas: tuple
-    gammas_deg: tuple
+    material: object
+    intrusion_angles: tuple
+    intrusion_angles_deg: tuple
     depths: np.ndarray
     shadowing: bool
     keep_curves: bool
@@ -194,8 +198,8 @@ def _job(spec):
     return _Job(
         spec.family,
         spec.material,
-        spec.gammas,
-        spec.gammas_deg,
+        spec.intrusion_angles,
+        spec.intrusion_angles_deg,
         spec.depths,
         spec.shadowing,
         spec.keep_curves,
@@ -238,11 +242,11 @@ def _compute(spec, start, stop):
     submersion = submersion_of(body, depths)  # the same for every angle
     per_gamma = []
     curves = []
-    for gamma in spec.gammas:
+    for gamma in spec.intrusion_angles:
         direction = direction_from_intrusion_angle(gamma)
         force, heights = translation_force_curves(
             body,
-            spec.law,
+            spec.material,
             direction,
             depths,
             shadowing=spec.shadowing,
@@ -266,10 +270,10 @@ def _compute(spec, start, stop):
             }
         )
         curves.append(force)
-    n_gamma = len(spec.gammas)
+    n_gamma = len(spec.intrusion_angles)
     columns = {
         "shape": np.repeat(indices, n_gamma),
-        "gamma_deg": np.tile(np.asarray(spec.gammas_deg), len(indices)),
+        "gamma_deg": np.tile(np.asarray(spec.intrusion_angles_deg), len(indices)),
     }
     for name in per_gamma[0]:
         columns[name] = np.stack([g[name] for g in per_gamma], axis=1).ravel()
@@ -283,7 +287,7 @@ def _compute(spec, start, stop):
         k = len(depths)
         curve_columns = {
             "shape": np.repeat(indices, n_gamma * k),
-            "gamma_deg": np.tile(np.repeat(np.asarray(spec.gammas_deg), k), len(indices)),
+            "gamma_deg": np.tile(np.repeat(np.asarray(spec.intrusion_angles_deg), k), len(indices)),
             "depth_m": np.tile(depths, len(indices) * n_gamma),
             "fx_N": stacked[..., 0].ravel(),
             "fz_N": stacked[..., 1].ravel(),
@@ -381,7 +385,7 @@ def sweep(
     --------
     >>> import terradyn as td
     >>> family = td.design.default_family(levels=(0.01, 0.02), columns=(0.03,))
-    >>> spec = SweepSpec(family, td.materials.get("li2013-generic"), gammas=[np.pi / 2])
+    >>> spec = SweepSpec(family, td.materials.get("li2013-generic"), intrusion_angles=[np.pi / 2])
     >>> result = sweep(spec)
     >>> result.table.num_rows, result.table.column("shape").to_pylist()
     (2, [0, 1])
@@ -407,7 +411,7 @@ def _sweep_into(spec, directory, chunk_size, workers, scheduler, csv, load, prog
     """The part of :func:`sweep` that writes into a prepared, locked folder."""
     ranges = store_files.chunk_ranges(spec.family.size, chunk_size)
     store_files.remove_stale(directory)  # left by a killed run
-    rows = len(spec.gammas)
+    rows = len(spec.intrusion_angles)
     curve_rows = rows * spec.n_depths if spec.keep_curves else None
     todo = [
         r

@@ -1,7 +1,7 @@
 """Extremes of a sweep table: top and bottom shapes, and the Pareto front.
 
 All functions take the sweep table (a :class:`pyarrow.Table` or a mapping of
-column name to array, see :mod:`terradyn.design.sweep`) and return row
+column name to array, see :mod:`terradyn.design.sweeps`) and return row
 indices into it, so the caller can take any columns it likes.
 """
 
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["column", "extremes", "gamma_rows", "pareto_front"]
+__all__ = ["column", "extremes", "pareto_front", "rows_at_angle"]
 
 
 def column(table, name):
@@ -27,24 +27,28 @@ def column(table, name):
     return np.asarray(values.to_numpy() if hasattr(values, "to_numpy") else values)
 
 
-def gamma_rows(table, gamma_deg):
-    """Indices of the rows at one intrusion angle [deg] (to 1e-6 deg).
+def rows_at_angle(table, intrusion_angle):
+    """Indices of the rows at one intrusion angle [rad] (to 1e-6 deg).
+
+    The table's angles are its ``gamma_deg`` column [deg].
 
     Raises
     ------
     ValueError
-        If no row has that angle (the message lists the angles present).
+        If no row has that angle (the message lists the angles present, in deg).
     """
-    gammas = column(table, "gamma_deg")
-    rows = np.flatnonzero(np.abs(gammas - float(gamma_deg)) <= 1e-6)
+    degrees = column(table, "gamma_deg")
+    wanted = np.degrees(float(intrusion_angle))
+    rows = np.flatnonzero(np.abs(degrees - wanted) <= 1e-6)
     if rows.size == 0:
         raise ValueError(
-            f"gamma_deg: no rows at {gamma_deg} deg; the table has {sorted(set(gammas.tolist()))}"
+            f"intrusion_angle: no rows at {intrusion_angle!r} rad ({wanted:.6g} deg); the table "
+            f"has {sorted(set(degrees.tolist()))} deg"
         )
     return rows
 
 
-def extremes(table, *, by="fz_N", k=5, gamma_deg=None):
+def extremes(table, *, by="fz_N", k=5, intrusion_angle=None):
     """Rows of the ``k`` largest and ``k`` smallest values of a column.
 
     Parameters
@@ -54,8 +58,8 @@ def extremes(table, *, by="fz_N", k=5, gamma_deg=None):
         Column to rank by (e.g. ``"fz_N"`` or ``"stress_Pa"``).
     k : int
         How many at each end.
-    gamma_deg : float, optional
-        Restrict to one intrusion angle [deg].
+    intrusion_angle : float, optional
+        Restrict to one intrusion angle [rad].
 
     Returns
     -------
@@ -75,8 +79,8 @@ def extremes(table, *, by="fz_N", k=5, gamma_deg=None):
         raise ValueError(f"k: expected a positive integer, got {k!r}")
     rows = (
         np.arange(len(column(table, "shape")))
-        if gamma_deg is None
-        else gamma_rows(table, gamma_deg)
+        if intrusion_angle is None
+        else rows_at_angle(table, intrusion_angle)
     )
     values = column(table, by)[rows]
     shapes = column(table, "shape")[rows]
@@ -87,7 +91,7 @@ def extremes(table, *, by="fz_N", k=5, gamma_deg=None):
     return top, bottom
 
 
-def pareto_front(table, *, gamma_deg, force="fz_N", area="area_m2"):
+def pareto_front(table, *, intrusion_angle, force="fz_N", area="area_m2"):
     """Rows on the Pareto front of largest force for least area at one angle.
 
     A shape is on the front when no other shape has an area no larger and a
@@ -102,10 +106,10 @@ def pareto_front(table, *, gamma_deg, force="fz_N", area="area_m2"):
     --------
     >>> t = {"shape": np.arange(4), "gamma_deg": np.full(4, 45.0),
     ...      "fz_N": np.array([1.0, 3.0, 2.0, 3.0]), "area_m2": np.array([1.0, 2.0, 3.0, 4.0])}
-    >>> pareto_front(t, gamma_deg=45).tolist()
+    >>> pareto_front(t, intrusion_angle=np.pi / 4).tolist()
     [0, 1]
     """
-    rows = gamma_rows(table, gamma_deg)
+    rows = rows_at_angle(table, intrusion_angle)
     f = column(table, force)[rows]
     a = column(table, area)[rows]
     keep = np.isfinite(f) & np.isfinite(a)

@@ -40,7 +40,7 @@ class OptimizationResult:
     metric : str
         ``"force"`` (mean Fz at the final depth [N]) or ``"stress"`` (mean
         Fz / area [Pa]).
-    gammas : tuple of float
+    intrusion_angles : tuple of float
         Intrusion angles averaged over [rad].
     control_depths : numpy.ndarray, shape (n_free,)
         Best free control depths found [m].
@@ -65,7 +65,7 @@ class OptimizationResult:
     """
 
     metric: str
-    gammas: tuple
+    intrusion_angles: tuple
     control_depths: np.ndarray
     value: float
     area: float
@@ -94,16 +94,18 @@ def contact_area(family, free_depths, *, max_depth=0.05):
     return np.sum(body.areas * ((heights < float(max_depth)) & bottom), axis=1)
 
 
-def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, metric="force"):
+def evaluate(
+    family, material, free_depths, *, intrusion_angles, max_depth=0.05, n_depths=101, metric="force"
+):
     """Objective and contact area for a batch of (continuous) control depths.
 
     Parameters
     ----------
     family : FootpadFamily
-    law : Material or stress law
+    material : Material or stress law
     free_depths : array_like, shape (B, n_free)
         [m], positive.
-    gammas : sequence of float
+    intrusion_angles : sequence of float
         Intrusion angles [rad]; the objective is averaged over them.
     max_depth : float
         Final depth of the lowest point [m].
@@ -125,10 +127,10 @@ def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, 
     values = []
     area = None
     submersion = submersion_of(body, depths)
-    for gamma in gammas:
+    for gamma in intrusion_angles:
         force, heights = translation_force_curves(
             body,
-            law,
+            material,
             direction_from_intrusion_angle(gamma),
             depths,
             submersion=submersion,
@@ -142,18 +144,18 @@ def evaluate(family, law, free_depths, *, gammas, max_depth=0.05, n_depths=101, 
 
 def optimize(
     family,
-    law,
+    material,
     *,
-    gammas=(np.pi / 2,),
+    intrusion_angles=(np.pi / 2,),
     metric="force",
     area_budget=None,
     bounds=None,
     max_depth=0.05,
     n_depths=101,
     seed=0,
-    maxiter=100,
-    popsize=15,
-    tol=1e-6,
+    max_iterations=100,
+    population_size=15,
+    tolerance=1e-6,
 ):
     """Largest force or stress over continuous control depths.
 
@@ -162,8 +164,8 @@ def optimize(
     family : FootpadFamily
         Sets the columns, pinned points, width and discretisation; its levels
         give the default bounds and the grid compared against.
-    law : Material or stress law
-    gammas : sequence of float
+    material : Material or stress law
+    intrusion_angles : sequence of float
         Intrusion angles [rad] (the objective is their mean).
     metric : {"force", "stress"}
     area_budget : float, optional
@@ -176,8 +178,9 @@ def optimize(
         Depth samples.
     seed : int
         Seed of the optimiser (results are reproducible).
-    maxiter, popsize, tol
-        Passed to :func:`scipy.optimize.differential_evolution`.
+    max_iterations, population_size, tolerance
+        Passed to :func:`scipy.optimize.differential_evolution` as its
+        ``maxiter``, ``popsize`` and ``tol``.
 
     Returns
     -------
@@ -187,17 +190,18 @@ def optimize(
     --------
     >>> import terradyn as td
     >>> family = td.design.default_family(columns=(0.02, 0.04), levels=(0.01, 0.02))
-    >>> best = optimize(family, td.materials.get("li2013-generic"), maxiter=5, popsize=5)
+    >>> material = td.materials.get("li2013-generic")
+    >>> best = optimize(family, material, max_iterations=5, population_size=5)
     >>> best.value >= best.grid_value * (1 - 1e-9)   # seeded with the best grid shape
     True
     """
     if not isinstance(family, FootpadFamily):
         raise TypeError(f"family: expected a FootpadFamily, got {type(family).__name__}")
     check_choice(metric, METRICS, "metric")
-    gammas = tuple(float(g) for g in np.atleast_1d(np.asarray(gammas, dtype=float)))
+    gammas = tuple(float(g) for g in np.atleast_1d(np.asarray(intrusion_angles, dtype=float)))
     if not gammas or any(not np.isfinite(g) or abs(g) > np.pi / 2 + 1e-12 for g in gammas):
         raise ValueError(
-            f"gammas: expected intrusion angles in [-90, 90] deg, got "
+            f"intrusion_angles: expected angles in [-90, 90] deg, got "
             f"{np.degrees(gammas).round(6).tolist()} deg"
         )
     max_depth = float(max_depth)
@@ -212,13 +216,18 @@ def optimize(
         area_budget = float(area_budget)
         if not np.isfinite(area_budget) or area_budget <= 0:
             raise ValueError(f"area_budget: expected a positive area [m^2], got {area_budget}")
-    options = {"gammas": gammas, "max_depth": max_depth, "n_depths": n_depths, "metric": metric}
+    options = {
+        "intrusion_angles": gammas,
+        "max_depth": max_depth,
+        "n_depths": n_depths,
+        "metric": metric,
+    }
 
     # the best grid member under the same objective (and budget)
     grid_value, grid_area = [], []
     for start in range(0, family.size, _GRID_BATCH):
         depths = family.control_depths(np.arange(start, min(family.size, start + _GRID_BATCH)))
-        value, area = evaluate(family, law, depths, **options)
+        value, area = evaluate(family, material, depths, **options)
         grid_value.append(value)
         grid_area.append(area)
     grid_value, grid_area = np.concatenate(grid_value), np.concatenate(grid_area)
@@ -232,7 +241,7 @@ def optimize(
     def objective(x):  # x: (n_free, S) or (n_free,)
         population = np.atleast_2d(np.asarray(x).T)
         counter["evaluations"] += len(population)
-        value, _ = evaluate(family, law, population, **options)
+        value, _ = evaluate(family, material, population, **options)
         return -value if np.ndim(x) > 1 else -float(value[0])
 
     constraints = ()
@@ -253,9 +262,9 @@ def optimize(
         objective,
         [(low, high)] * family.n_free,
         seed=seed,
-        maxiter=int(maxiter),
-        popsize=int(popsize),
-        tol=tol,
+        maxiter=int(max_iterations),
+        popsize=int(population_size),
+        tol=tolerance,
         polish=False,
         vectorized=True,
         updating="deferred",
@@ -263,7 +272,7 @@ def optimize(
         x0=x0,
     )
     best = np.asarray(solution.x, dtype=float)
-    value, area = evaluate(family, law, best[None, :], **options)
+    value, area = evaluate(family, material, best[None, :], **options)
     value, area = float(value[0]), float(area[0])
     if grid_index >= 0:
         reference = float(grid_value[grid_index])
@@ -275,7 +284,7 @@ def optimize(
         grid_depths, reference_area = np.full(family.n_free, np.nan), float("nan")
     return OptimizationResult(
         metric=metric,
-        gammas=gammas,
+        intrusion_angles=gammas,
         control_depths=best,
         value=value,
         area=area,
