@@ -207,7 +207,7 @@ def bench_force_vs_depth(law, coefficients, *, elements, depth_count, subset, re
     result = {}
 
     def run_core():
-        result["force"] = td.force_vs_depth(body, law, gamma=gamma, depths=depths).force
+        result["force"] = td.force_vs_depth(body, law, intrusion_angle=gamma, depths=depths).force
 
     core_time = _best_time(run_core, repeat)
     start, end = body.endpoints()

@@ -128,7 +128,9 @@ def yardstick(family, material, gammas, depths, count):
         body = yardstick_elements(family, free[i])
         middle = time.perf_counter()
         for j, gamma in enumerate(gammas):
-            history = td.force_vs_depth(body, material, gamma=gamma, depths=depths, shadowing=True)
+            history = td.force_vs_depth(
+                body, material, intrusion_angle=gamma, depths=depths, shadowing=True
+            )
             fz[i, j] = history.force[-1, 1]
         end = time.perf_counter()
         geometry_time += middle - start

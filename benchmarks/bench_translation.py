@@ -5,7 +5,8 @@
 1000 depths from 0 to 5 cm; force (3), moment (3) and submerged area at every
 depth.  Timed (best of ``--repeat``):
 
-* terradyn: :func:`terradyn.translation3d.force_vs_depth_3d`;
+* terradyn: :func:`terradyn.force_vs_depth` (the one entry for 2D and 3D),
+  shadowing off (the references below do not screen);
 * sort + cumsum: a NumPy reference written here: the leading test, the law
   once per leading face (``law.stress_per_depth``), ``np.argsort`` of the
   submersion heights, cumulative sums of ``w`` and ``w h`` (force and moment
@@ -18,12 +19,18 @@ depth.  Timed (best of ``--repeat``):
   ``--loop-faces`` faces and EXTRAPOLATED linearly to all faces (the output
   says so).  The full loop is also run once (not timed) as the plain per-face
   sum that every result is checked against, to 1e-12 of max|F|.
+* shadowing: ``force_vs_depth`` with ``shadowing=True`` (the default) minus
+  the same call with it off, and the screening alone
+  (:func:`terradyn.shadowing3d.screened_translation_3d` on the corner
+  triangles); a convex sphere screens nothing, so the forces are the same.
 
 2D: a 100-segment open arc (radius 5 cm, from 200 to 340 deg), Li 2013
 generic law, straight down, 1000 depths: :func:`terradyn.force_vs_depth`
 (shadowing off) against the same sort + cumsum reference in 2D (the law by
 ``terradyn.forces.stress_per_depth``); then with shadowing on, whose extra
-cost is reported separately.
+cost is reported separately, with the screening alone: the parallel-ray
+:func:`terradyn.shadowing.screened_translation` that ``force_vs_depth`` uses
+and the general ray test :func:`terradyn.shadowing.screened` (all pairs).
 
 Run: ``PYTHONPATH=src python benchmarks/bench_translation.py [--repeat 50]``
 """
@@ -39,7 +46,9 @@ import terradyn as td
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.forces import stress_per_depth
 from terradyn.laws.rft3d import RFT3DLaw
-from terradyn.translation3d import force_vs_depth_3d
+from terradyn.shadowing import screened, screened_translation
+from terradyn.shadowing3d import element_triangles, screened_translation_3d
+from terradyn.translation import force_vs_depth
 
 
 def best_time(function, repeat):
@@ -124,15 +133,16 @@ def bench_3d(repeat, loop_faces):
         f"3D: sphere of {body.count} triangles, 3D-RFT (xi_n = {law.scale:.4g} N/m^3), "
         f"direction (0, 0, -1), {len(depths)} depths 0..5 cm; force, moment and area"
     )
-    force_vs_depth_3d(body, law, direction=direction, depths=depths)  # compile / warm
+    for shadowing in (False, True):  # compile / warm
+        force_vs_depth(body, law, direction=direction, depths=depths, shadowing=shadowing)
 
-    def terradyn_path():
-        h = force_vs_depth_3d(body, law, direction=direction, depths=depths)
+    def terradyn_path(shadowing=False):
+        h = force_vs_depth(body, law, direction=direction, depths=depths, shadowing=shadowing)
         return h.force, h.moment, h.area
 
     results = {}
     timings = {}
-    timings["terradyn force_vs_depth_3d"], results["terradyn"] = best_time(terradyn_path, repeat)
+    timings["terradyn force_vs_depth"], results["terradyn"] = best_time(terradyn_path, repeat)
     timings["NumPy sort + cumsum"], results["sort"] = best_time(
         lambda: sort_cumsum_3d(body, law, direction, depths), repeat
     )
@@ -144,14 +154,28 @@ def bench_3d(repeat, loop_faces):
     loop_label = f"per-face Python loop (EXTRAPOLATED from {subset} faces)"
     timings[loop_label] = part * body.count / subset
     plain = per_face_loop_3d(body, law, direction, depths, body.count)  # the check, untimed
+    shadowed_time, results["shadowed"] = best_time(lambda: terradyn_path(True), repeat)
+    leading = body.normals @ direction > PARALLEL_TOLERANCE
+
+    def screening():
+        triangles, owner = element_triangles(body.corners, body.normals, body.areas)
+        return screened_translation_3d(body.centres, triangles, owner, direction, leading)
+
+    screen_time, screen = best_time(screening, repeat)
 
     reference = timings["NumPy sort + cumsum"]
     for label, seconds in timings.items():
         print(f"  {label:<58s} {seconds * 1e3:10.3f} ms   {seconds / reference:8.2f} x sort")
-    ours = timings["terradyn force_vs_depth_3d"]
+    ours = timings["terradyn force_vs_depth"]
     print(
         f"  terradyn / sort+cumsum = {ours / reference:.3f} (target <= 1.2); "
         f"per-face loop / terradyn = {timings[loop_label] / ours:.0f} (target >= 100)"
+    )
+    print(
+        f"  shadowing on: {shadowed_time * 1e3:.3f} ms, i.e. "
+        f"{(shadowed_time - ours) * 1e3:.3f} ms more than off; the screening alone "
+        f"(triangles + screened_translation_3d) {screen_time * 1e3:.3f} ms; "
+        f"{int(screen.sum())} faces screened (convex: expected 0)"
     )
     # the moments about the sphere's axis cancel to rounding noise: they are compared on
     # the scale of max|F| times the body's size, the forces on max|F|, the areas on max A
@@ -176,7 +200,7 @@ def bench_3d(repeat, loop_faces):
 
 def sort_cumsum_2d(body, law, direction, depths):
     velocities = np.broadcast_to(direction, body.centres.shape)
-    per_depth, _ = stress_per_depth(body.normals, velocities, law, two_sided=body.two_sided)
+    per_depth, _ = stress_per_depth(body.normals, velocities, law, closed=body.closed)
     w = per_depth * body.areas[:, None]
     r = body.centres
     lever = r[:, 0] * w[:, 1] - r[:, 1] * w[:, 0]
@@ -210,7 +234,7 @@ def bench_2d(repeat):
     )
 
     def ours(shadowing):
-        h = td.force_vs_depth(body, law, gamma=gamma, depths=depths, shadowing=shadowing)
+        h = td.force_vs_depth(body, law, intrusion_angle=gamma, depths=depths, shadowing=shadowing)
         return h.force, h.moment, h.area
 
     ours(False), ours(True), sort_cumsum_2d(body, law, direction, depths)  # warm
@@ -220,6 +244,16 @@ def bench_2d(repeat):
         lambda: sort_cumsum_2d(body, law, direction, depths), repeat
     )
     timings["terradyn force_vs_depth, shadowing on"], _ = best_time(lambda: ours(True), repeat)
+    velocities = np.broadcast_to(direction, body.centres.shape)
+    leading = stress_per_depth(body.normals, velocities, law, closed=body.closed)[1]
+    batch = (body.centres[None], body.normals[None], body.lengths[None])
+    timings["screening alone: shadowing.screened_translation"], fast = best_time(
+        lambda: screened_translation(*batch, direction, leading[None], closed=body.closed), repeat
+    )
+    timings["screening alone: shadowing.screened (general rays)"], general = best_time(
+        lambda: screened(body.centres, body.normals, body.lengths, velocities) & leading, repeat
+    )
+    assert np.array_equal(fast[0], general), "the two screening tests disagree"
     base = timings["NumPy sort + cumsum"]
     for label, seconds in timings.items():
         print(f"  {label:<58s} {seconds * 1e6:10.1f} us   {seconds / base:8.2f} x sort")
@@ -227,7 +261,7 @@ def bench_2d(repeat):
     print(
         f"  terradyn (shadowing off) / sort+cumsum = {off_time / base:.3f} (target <= 1.2); "
         f"shadowing costs {(timings['terradyn force_vs_depth, shadowing on'] - off_time) * 1e6:.1f}"
-        " us more"
+        f" us more ({int(fast.sum())} of {body.count} segments screened)"
     )
     scale = np.abs(reference[0]).max()
     error = np.abs(off[0] - reference[0]).max() / scale

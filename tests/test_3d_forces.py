@@ -43,7 +43,9 @@ def test_prism_in_plane_gives_the_2d_forces(profile, gamma_deg, material):
     law = td.materials.get(material)
     gamma = np.radians(gamma_deg)
     depths = np.array([0.0, 0.01, 0.03, 0.05])
-    expected = td.force_vs_depth(profile, law, gamma=gamma, depths=depths, shadowing=False)
+    expected = td.force_vs_depth(
+        profile, law, intrusion_angle=gamma, depths=depths, shadowing=False
+    )
     prism = extrude(profile, n_width=2)
     # place the prism so its lowest 2D point is at each depth, moving along (cos g, 0, -sin g)
     lowest = float(profile.lowest_height())

@@ -119,11 +119,13 @@ def test_box_area_and_divisions():
 def test_extruded_square_hand_values():
     square = td.geometry.outline([[0, 0], [0.1, 0], [0.1, 0.1], [0, 0.1]], width=0.3)
     prism = extrude(square, n_width=3)
-    assert prism.count == 4 * 3 + 2
+    assert prism.count == 4 * 3 + 2 * 2  # each cap: two true triangles
     assert prism.total_area == pytest.approx(4 * 0.1 * 0.3 + 2 * 0.01)
-    caps = np.abs(prism.normals[:, 1]) == 1
-    assert prism.centres[caps][:, [0, 2]] == pytest.approx(np.full((2, 2), 0.05))
-    assert sorted(prism.centres[caps][:, 1]) == pytest.approx([-0.15, 0.15])
+    for side in (-1.0, 1.0):
+        cap = prism.normals[:, 1] == side
+        assert prism.areas[cap].sum() == pytest.approx(0.01)
+        centroid = prism.areas[cap] @ prism.centres[cap] / prism.areas[cap].sum()
+        assert centroid == pytest.approx([0.05, side * 0.15, 0.05])
 
 
 def test_extruded_plate_is_an_open_shell():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from terradyn.forces3d import element_stresses_3d
+from terradyn.forces import element_stresses
 from terradyn.laws import RFT3DLaw
 
 
@@ -17,8 +17,8 @@ def test_inertial_stress_is_minus_lambda_rho_normal_speed_squared_along_n():
     n = np.array([[np.sin(np.radians(30)), 0.0, -np.cos(np.radians(30))]])
     v = np.array([[1.0, 0.5, -2.0]])
     law = RFT3DLaw(1.0e6)
-    quasi, lead = element_stresses_3d(n, v, [0.04], law)
-    dynamic, _ = element_stresses_3d(n, v, [0.04], law, inertia=1500.0)
+    quasi, lead = element_stresses(n, v, [0.04], law)
+    dynamic, _ = element_stresses(n, v, [0.04], law, inertia=1500.0)
     assert lead.tolist() == [True]
     extra = dynamic - quasi
     assert extra[0] == pytest.approx([-3736.5, 0.0, 6471.9], abs=0.2)
@@ -30,6 +30,6 @@ def test_inertial_stress_vanishes_on_trailing_and_dry_elements():
     n = np.array([[0.0, 0.0, -1.0], [0.0, 0.0, -1.0]])
     v = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]])  # first trails (moves up)
     law = RFT3DLaw(1.0e6)
-    dynamic, lead = element_stresses_3d(n, v, [0.05, 0.0], law, inertia=1500.0)  # second dry
+    dynamic, lead = element_stresses(n, v, [0.05, 0.0], law, inertia=1500.0)  # second dry
     assert lead.tolist() == [False, True]
     assert dynamic.tolist() == [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]

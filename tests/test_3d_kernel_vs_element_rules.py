@@ -1,4 +1,4 @@
-"""simulate_3d's gathered kernel keeps the element rules of forces3d.element_stresses_3d.
+"""simulate_3d's gathered kernel keeps the element rules of forces.element_stresses (3D).
 
 The kernel re-states the leading test, the open-shell flip, cohesion and inertia for
 speed; this test ties it, step by step, to the element function on rotating motions.
@@ -14,7 +14,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import terradyn as td
-from terradyn.forces3d import element_stresses_3d, resultants_3d
+from terradyn.forces import element_stresses, resultants
 from terradyn.kinematics import Motion, point_velocities
 from terradyn.laws import RFT3DLaw
 from terradyn.stepping3d import medium_parameters, simulate_3d
@@ -63,7 +63,7 @@ def test_kernel_equals_the_element_function_step_by_step(body, inertia, material
             body, material, motion, inertia=inertia, return_stresses=True, moment_point=point
         )
     assert np.count_nonzero(np.abs(history.force).max(axis=1)) >= 3  # not a vacuous check
-    law, cohesion, inertial, _ = medium_parameters(material, inertia=inertia)
+    inertial = medium_parameters(material, inertia=inertia)[2]
     for step in range(motion.steps):
         matrix = motion.orientations[step]
         offsets = body.centres @ matrix.T
@@ -72,17 +72,16 @@ def test_kernel_equals_the_element_function_step_by_step(body, inertia, material
             motion.velocities[step], motion.angular_velocities[step], offsets
         )
         centres = offsets + motion.positions[step]
-        stresses, _ = element_stresses_3d(
+        stresses, _ = element_stresses(
             normals,
             velocities,
             -centres[:, 2],
-            law,
+            material,
             closed=body.closed,
-            cohesion=cohesion,
             inertia=inertial,
         )
         lever = motion.positions[step] + matrix @ point
-        force, moment = resultants_3d(stresses, body.areas, centres, lever)
+        force, moment = resultants(stresses, body.areas, centres, lever)
         scale = max(1.0, np.abs(force).max())
         np.testing.assert_allclose(
             history.stresses[step],

@@ -21,8 +21,7 @@ from terradyn.laws import RFT3DLaw
 from terradyn.laws.projection import ProjectedLaw
 from terradyn.shadowing import screened
 from terradyn.stepping3d import InertiaWarning, simulate_3d
-from terradyn.translation import translation_forces
-from terradyn.translation3d import force_vs_depth_3d, translation_forces_3d
+from terradyn.translation import force_vs_depth, translation_forces
 
 # ----------------------------------------------------------------------------- binning
 
@@ -134,7 +133,7 @@ def test_3d_translation_equals_the_stepping_simulation(name, law):
     direction = np.array([0.3, -0.2, -1.0]) / np.linalg.norm([0.3, -0.2, -1.0])
     depths = np.random.default_rng(2).uniform(0.0, 0.06, 40)  # unsorted, no ties
     point = [0.01, -0.005, 0.02]
-    got = force_vs_depth_3d(body, law, direction=direction, depths=depths, moment_point=point)
+    got = force_vs_depth(body, law, direction=direction, depths=depths, moment_point=point)
     want = _stepped(body, law, direction, depths, moment_point=point)
     np.testing.assert_allclose(want.depth, depths, rtol=0, atol=1e-15)  # same convention
     scale = np.abs(want.force).max()
@@ -155,11 +154,11 @@ def test_3d_translation_with_inertia_is_a_step_per_leading_face(name):
     body = BODIES[name]()
     direction = np.array([-0.2, 0.1, -1.0]) / np.linalg.norm([-0.2, 0.1, -1.0])
     depths = np.random.default_rng(3).uniform(0.0, 0.05, 25)
-    got = force_vs_depth_3d(body, COHESIVE, direction=direction, depths=depths, inertia=True,
+    got = force_vs_depth(body, COHESIVE, direction=direction, depths=depths, inertia=True,
                             speed=0.8, moment_point=[0.0, 0.01, 0.0])  # fmt: skip
     want = _stepped(body, COHESIVE, direction, depths, moment_point=[0.0, 0.01, 0.0],
                     inertia=True, speed=0.8)  # fmt: skip
-    quasi = force_vs_depth_3d(body, COHESIVE, direction=direction, depths=depths)
+    quasi = force_vs_depth(body, COHESIVE, direction=direction, depths=depths)
     scale = np.abs(want.force).max()
     np.testing.assert_allclose(got.force, want.force, rtol=0, atol=1e-12 * scale)
     np.testing.assert_allclose(
@@ -183,11 +182,11 @@ def test_3d_batch_with_padding_equals_single_bodies():
     batch = Elements(*(np.stack(p) for p in zip(*parts, strict=True)))
     direction = np.array([0.0, 0.6, -0.8])
     depths = np.linspace(0.0, 0.04, 9)
-    got = translation_forces_3d(batch, PROJECTED, direction, depths)
+    got = translation_forces(batch, PROJECTED, direction, depths, shadowing=False)  # no corners
     assert got.force.shape == (2, 9, 3) and got.leading.shape == (2, n)
     for i, body in enumerate((sphere, box)):
         alone = Elements(body.centres, body.normals, body.areas)  # lowest centroid, as batch
-        want = translation_forces_3d(alone, PROJECTED, direction, depths)
+        want = translation_forces(alone, PROJECTED, direction, depths, shadowing=False)
         np.testing.assert_allclose(got.force[i], want.force, rtol=0,
                                    atol=1e-12 * np.abs(want.force).max())  # fmt: skip
         np.testing.assert_allclose(got.area[i], want.area, rtol=1e-14)
@@ -197,20 +196,27 @@ def test_3d_errors_name_the_argument():
     body = td.geometry.disk(diameter=0.05, n_around=8)
     law = RFT3DLaw(1e6)
     with pytest.raises(ValueError, match="speed: the inertial term needs the speed"):
-        force_vs_depth_3d(body, COHESIVE, direction=[0, 0, -1], depths=[0.01], inertia=True)
-    with pytest.raises(ValueError, match=r"direction: expected a non-zero \(dx, dy, dz\)"):
-        force_vs_depth_3d(body, law, direction=[0, 0, 0], depths=[0.01])
+        force_vs_depth(body, COHESIVE, direction=[0, 0, -1], depths=[0.01], inertia=True)
+    with pytest.raises(ValueError, match=r"direction: expected a non-zero finite \(dx, dy, dz\)"):
+        force_vs_depth(body, law, direction=[0, 0, 0], depths=[0.01])
     with pytest.raises(ValueError, match=r"direction: expected three finite numbers"):
-        force_vs_depth_3d(body, law, direction=[0, -1], depths=[0.01])
+        force_vs_depth(body, law, direction=[0, -1], depths=[0.01])
     with pytest.raises(ValueError, match=r"depths: non-finite values at indices \[1\]"):
-        force_vs_depth_3d(body, law, direction=[0, 0, -1], depths=[0.01, np.nan])
+        force_vs_depth(body, law, direction=[0, 0, -1], depths=[0.01, np.nan])
     with pytest.raises(ValueError, match="density: the inertial term needs"):
-        force_vs_depth_3d(body, law, direction=[0, 0, -1], depths=[0.01], inertia=True, speed=1)
-    with pytest.raises(TypeError, match=r"body: expected a 3D terradyn\.geometry\.Elements"):
-        force_vs_depth_3d(td.geometry.plate(length=0.02, width=0.01), law,
-                          direction=[0, 0, -1], depths=[0.01])  # fmt: skip
+        force_vs_depth(body, law, direction=[0, 0, -1], depths=[0.01], inertia=True, speed=1)
+    # one force_vs_depth for 2D and 3D: a 2D body wants a 2D law and a 2D direction
+    plate = td.geometry.plate(length=0.02, width=0.01)
+    with pytest.raises(TypeError, match=r"material: a 2D body needs a Material or 2D stress law"):
+        force_vs_depth(plate, "sand", direction=[0, -1], depths=[0.01])
+    with pytest.raises(ValueError, match=r"direction: expected two finite numbers \(dx, dz\)"):
+        force_vs_depth(plate, LAW2D, direction=[0, 0, -1], depths=[0.01])
+    with pytest.raises(TypeError, match=r"body: expected terradyn\.geometry\.Elements"):
+        force_vs_depth("disk", law, direction=[0, 0, -1], depths=[0.01])
+    with pytest.raises(ValueError, match="give exactly one of intrusion_angle"):
+        force_vs_depth(body, law, direction=[0, 0, -1], intrusion_angle=1.0, depths=[0.01])
     with pytest.warns(InertiaWarning, match="Froude number"):
-        force_vs_depth_3d(body, law, direction=[0, 0, -1], depths=[0.01], speed=5.0)
+        force_vs_depth(body, law, direction=[0, 0, -1], depths=[0.01], speed=5.0)
 
 
 def test_3d_memory_is_bounded():
@@ -218,9 +224,9 @@ def test_3d_memory_is_bounded():
     body = td.geometry.sphere(radius=0.05, n_around=128, n_rings=81)
     assert body.count == 20480
     depths = np.linspace(0.0, 0.1, 4000)
-    force_vs_depth_3d(body, RFT3DLaw(1e6), direction=[0, 0, -1], depths=depths[:2])  # warm
+    force_vs_depth(body, RFT3DLaw(1e6), direction=[0, 0, -1], depths=depths[:2])  # warm
     tracemalloc.start()
-    force_vs_depth_3d(body, RFT3DLaw(1e6), direction=[0, 0, -1], depths=depths)
+    force_vs_depth(body, RFT3DLaw(1e6), direction=[0, 0, -1], depths=depths)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     assert peak < 20e6, peak
@@ -309,9 +315,9 @@ def test_2d_memory_is_bounded():
     # 4096 elements x 8000 depths would be 260 MB per dense float array
     body = td.geometry.cylinder(radius=0.05, width=0.01, n_elements=4096)
     depths = np.linspace(0.0, 0.1, 8000)
-    td.force_vs_depth(body, LAW2D, gamma=1.0, depths=depths[:2], shadowing=False)  # warm
+    td.force_vs_depth(body, LAW2D, intrusion_angle=1.0, depths=depths[:2], shadowing=False)  # warm
     tracemalloc.start()
-    td.force_vs_depth(body, LAW2D, gamma=1.0, depths=depths, shadowing=False)
+    td.force_vs_depth(body, LAW2D, intrusion_angle=1.0, depths=depths, shadowing=False)
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     assert peak < 10e6, peak

@@ -20,7 +20,7 @@ LAW = dataclasses.replace(td.materials.get("li2013-generic"), cohesion=COHESION)
 def test_plate_pushed_down_feels_the_offset_times_area():
     # hand value: Fz = alpha_z(0, 90) A d + c A = 1e6 * 9.5e-4 * 0.05 + 150 * 9.5e-4
     plate = td.geometry.plate(length=0.025, width=0.038)
-    h = td.force_vs_depth(plate, LAW, gamma=np.pi / 2, depths=[0.0, 0.05])
+    h = td.force_vs_depth(plate, LAW, intrusion_angle=np.pi / 2, depths=[0.0, 0.05])
     assert h.force[1, 1] == pytest.approx(47.5 + 0.1425, rel=1e-12)
     assert h.force[0].tolist() == [0.0, 0.0]  # nothing submerged at depth 0
     assert LAW.cohesive_depth == pytest.approx(150.0 / 1e6)
@@ -63,7 +63,9 @@ def test_prism_in_plane_gives_the_2d_forces_with_cohesion():
     profile = td.geometry.box(length=0.04, height=0.02, width=0.03, n_elements=24)
     gamma = np.radians(60)
     depths = np.array([0.01, 0.03])
-    expected = td.force_vs_depth(profile, LAW, gamma=gamma, depths=depths, shadowing=False)
+    expected = td.force_vs_depth(
+        profile, LAW, intrusion_angle=gamma, depths=depths, shadowing=False
+    )
     lowest = float(profile.lowest_height())
     positions = np.stack([np.zeros(2), np.zeros(2), -depths - lowest], axis=-1)
     velocity = np.array([np.cos(gamma), 0.0, -np.sin(gamma)]) * 1e-3

@@ -45,7 +45,7 @@ def test_plate_pushed_straight_down(material, depth):
     plate = td.geometry.plate(length=0.025, width=0.038, attack_angle=0.0)
     for shadowing in (True, False):
         hist = td.force_vs_depth(
-            plate, law, gamma=np.radians(90), depths=[depth], shadowing=shadowing
+            plate, law, intrusion_angle=np.radians(90), depths=[depth], shadowing=shadowing
         )
         fx, fz = hist.force[0]
         assert fz == pytest.approx(scale * 9.5e-4 * depth, rel=1e-12, abs=1e-12)
@@ -55,7 +55,7 @@ def test_plate_pushed_straight_down(material, depth):
 def test_plate_pushed_down_hand_value_47_5(generic):
     # 1e6 N/m^3 * 9.5e-4 m^2 * 0.05 m = 47.5 N; also along direction=(0, -1) and in simulate
     plate = td.geometry.plate(length=0.025, width=0.038)
-    by_gamma = td.force_vs_depth(plate, generic, gamma=np.pi / 2, depths=[0.05])
+    by_gamma = td.force_vs_depth(plate, generic, intrusion_angle=np.pi / 2, depths=[0.05])
     by_direction = td.force_vs_depth(plate, generic, direction=(0.0, -3.0), depths=[0.05])
     motion = Motion([[0.0, -0.05]], 0.0, [[0.0, -0.01]], 0.0)
     simulated = td.simulate(plate, generic, motion)
@@ -73,7 +73,9 @@ def test_tilted_plate_pushed_down_hand_value(generic):
     ends = 0.0125 * np.array([[-math.cos(b), -math.sin(b)], [math.cos(b), math.sin(b)]])
     for points in (ends, ends[::-1]):  # point order of a thin plate does not matter
         plate = td.geometry.polyline(points, width=0.038, n_elements=7)
-        fx, fz = td.force_vs_depth(plate, generic, gamma=np.pi / 2, depths=[0.05]).force[0]
+        fx, fz = td.force_vs_depth(plate, generic, intrusion_angle=np.pi / 2, depths=[0.05]).force[
+            0
+        ]
         assert fz == pytest.approx(32.501875, rel=1e-12)
         assert fx == pytest.approx(-0.219 * math.sin(math.radians(60)) * 41.5625, rel=1e-12)
 
@@ -83,7 +85,7 @@ def test_box_pushed_down_only_bottom_carries(generic):
     # (bottom at 5 cm, top at 3 cm): Fz = 1e6 * 4e-4 * 0.05 = 20 N. The trailing top face and
     # the two parallel walls carry nothing (a top carrying stress would give 20 - 12 N).
     box = _box()
-    hist = td.force_vs_depth(box, generic, gamma=np.pi / 2, depths=[0.05, 0.1])
+    hist = td.force_vs_depth(box, generic, intrusion_angle=np.pi / 2, depths=[0.05, 0.1])
     np.testing.assert_allclose(hist.force[:, 1], [20.0, 40.0], rtol=1e-12)
     assert np.all(np.abs(hist.force[:, 0]) <= 1e-12 * hist.force[:, 1])
     bottom = np.isclose(box.normals[:, 1], -1.0)
@@ -91,7 +93,9 @@ def test_box_pushed_down_only_bottom_carries(generic):
     # both walls alike (the cos(90 deg) tie), also for a body turned by 90 / 180 deg
     for angle in (np.pi / 2, np.pi, 3 * np.pi / 2):
         turned = box.transformed(angle=angle)
-        force = td.force_vs_depth(turned, generic, gamma=np.pi / 2, depths=[0.05]).force[0]
+        force = td.force_vs_depth(turned, generic, intrusion_angle=np.pi / 2, depths=[0.05]).force[
+            0
+        ]
         side = 0.02 if angle in (np.pi / 2, 3 * np.pi / 2) else 0.04
         assert force[1] == pytest.approx(ZETA * side * 0.01 * 0.05, rel=1e-12)
         assert abs(force[0]) <= 1e-12 * force[1]
@@ -113,7 +117,9 @@ def test_box_dragged_sideways_bottom_face_carries_nothing(generic):
     box = _box()
     assert np.count_nonzero(np.isclose(box.normals[:, 0], 1.0)) == 7
     for shadowing in (True, False):
-        hist = td.force_vs_depth(box, generic, gamma=0.0, depths=[0.05], shadowing=shadowing)
+        hist = td.force_vs_depth(
+            box, generic, intrusion_angle=0.0, depths=[0.05], shadowing=shadowing
+        )
         np.testing.assert_allclose(hist.force[0], [-2.96, 0.296], rtol=1e-12)
         assert hist.moment[0] == pytest.approx(moment, rel=1e-12)
 
@@ -124,7 +130,9 @@ def test_thin_plate_edge_on_carries_alpha_0_0(generic):
     # = (-2.72, 7.5) N, with and without shadowing (collinear elements do not screen)
     plate = td.geometry.plate(length=0.04, width=0.01, n_elements=16)
     for shadowing in (True, False):
-        hist = td.force_vs_depth(plate, generic, gamma=0.0, depths=[0.05], shadowing=shadowing)
+        hist = td.force_vs_depth(
+            plate, generic, intrusion_angle=0.0, depths=[0.05], shadowing=shadowing
+        )
         np.testing.assert_allclose(hist.force[0], [-2.72, 7.5], rtol=1e-12)
         assert not hist.screened.any()
     # moving left: drag flips, lift stays
@@ -139,8 +147,8 @@ def test_tilted_thin_plate_edge_on_is_not_screened_by_itself(generic, attack_deg
     # makes of the collinear elements. gamma = -attack (moving along +tangent).
     b = math.radians(attack_deg)
     plate = td.geometry.plate(length=0.05, width=0.01, attack_angle=b, n_elements=20)
-    hist = td.force_vs_depth(plate, generic, gamma=-b, depths=[0.06], shadowing=True)
-    plain = td.force_vs_depth(plate, generic, gamma=-b, depths=[0.06], shadowing=False)
+    hist = td.force_vs_depth(plate, generic, intrusion_angle=-b, depths=[0.06], shadowing=True)
+    plain = td.force_vs_depth(plate, generic, intrusion_angle=-b, depths=[0.06], shadowing=False)
     assert not hist.screened.any()
     np.testing.assert_allclose(hist.force, plain.force, rtol=1e-12)
     # hand value: centre depth 6 - 2.5 |sin b| cm, F = depth A (alpha_z z - alpha_x e)
@@ -153,7 +161,7 @@ def test_box_at_45_deg_hand_value(generic):
     # bottom (alpha(0,45), area 4e-4, depth 5 cm -> factor 20 N) plus front wall
     # (alpha(90,45), area 2e-4, centre depth 4 cm -> factor 8 N):
     # Fx = -0.0961665*20 - 0.2616295*8 = -4.016366 N, Fz = 0.8169417*20 + 0.1013467*8 = 17.149609 N
-    hist = td.force_vs_depth(_box(), generic, gamma=np.radians(45), depths=[0.05])
+    hist = td.force_vs_depth(_box(), generic, intrusion_angle=np.radians(45), depths=[0.05])
     fx = -(0.136 * SIN45) * 20 - (0.37 * SIN45) * 8
     fz = (0.375 + 0.625 * SIN45) * 20 + (0.037 + 0.091 * SIN45) * 8
     np.testing.assert_allclose(hist.force[0], [fx, fz], rtol=1e-12)
@@ -163,7 +171,7 @@ def test_box_at_45_deg_hand_value(generic):
 def test_box_pulled_up_only_top_carries(generic):
     # gamma = -90 (straight up): the top leads, alpha_z(0, -90) = -0.25: Fz = -0.25 * 1e6 *
     # 4e-4 * 0.03 = -3 N with the bottom at 5 cm (top at 3 cm); the trailing bottom carries 0
-    hist = td.force_vs_depth(_box(), generic, gamma=-np.pi / 2, depths=[0.05])
+    hist = td.force_vs_depth(_box(), generic, intrusion_angle=-np.pi / 2, depths=[0.05])
     assert hist.force[0, 1] == pytest.approx(-3.0, rel=1e-12)
     assert abs(hist.force[0, 0]) <= 1e-12 * 3.0
 
@@ -182,7 +190,7 @@ def test_symmetric_bodies_pushed_down_feel_no_sideways_force(generic):
     ]
     for body in bodies:
         for law in (generic, td.materials.get("poppy-cp")):
-            hist = td.force_vs_depth(body, law, gamma=np.pi / 2, depths=[0.02, 0.06])
+            hist = td.force_vs_depth(body, law, intrusion_angle=np.pi / 2, depths=[0.02, 0.06])
             assert np.all(hist.force[:, 1] > 0)
             assert np.all(np.abs(hist.force[:, 0]) <= 1e-12 * hist.force[:, 1])
             assert np.all(np.abs(hist.moment) <= 1e-12 * hist.force[:, 1] * 0.04)
@@ -217,17 +225,19 @@ def test_the_symmetry_test_catches_the_swapped_law():
     # pushed down gets alpha_x = 0.136 sin90 + 0.088 cos0 = 0.224 zeta, i.e. |Fx| = 0.224 Fz
     wrong = _SwappedLaw({k: v * ZETA for k, v in td.materials.LI2013_GENERIC.items()})
     plate = td.geometry.plate(length=0.03, width=0.01)
-    fx, fz = td.force_vs_depth(plate, wrong, gamma=np.pi / 2, depths=[0.05]).force[0]
+    fx, fz = td.force_vs_depth(plate, wrong, intrusion_angle=np.pi / 2, depths=[0.05]).force[0]
     assert abs(fx) == pytest.approx(0.224 * fz, rel=1e-12)
 
 
 def test_degrees_given_as_radians_are_refused(generic):
     # LIT6 "degrees twice": gamma is radians; 45 (degrees by mistake) is out of [-pi/2, pi/2]
     plate = td.geometry.plate(length=0.03, width=0.01)
-    with pytest.raises(ValueError, match="gamma: expected an intrusion angle in"):
-        td.force_vs_depth(plate, generic, gamma=45.0, depths=[0.05])
+    with pytest.raises(ValueError, match="intrusion_angle: expected an intrusion angle in"):
+        td.force_vs_depth(plate, generic, intrusion_angle=45.0, depths=[0.05])
     # and radians(45) gives the hand value alpha(0, 45) A d = 0.8169417 * 1e6 * 3e-4 * 0.05
-    fz = td.force_vs_depth(plate, generic, gamma=np.radians(45), depths=[0.05]).force[0, 1]
+    fz = td.force_vs_depth(plate, generic, intrusion_angle=np.radians(45), depths=[0.05]).force[
+        0, 1
+    ]
     assert fz == pytest.approx((0.375 + 0.625 * SIN45) * 15.0, rel=1e-12)
 
 
@@ -236,11 +246,11 @@ def test_forces_do_not_depend_on_where_the_body_sits_in_its_frame(generic):
     # n . v does not. The same box, moved far away in its own frame, feels the same force.
     box = _box()
     for gamma in np.radians([-60.0, 0.0, 30.0, 90.0]):
-        base = td.force_vs_depth(box, generic, gamma=gamma, depths=[0.03, 0.05])
+        base = td.force_vs_depth(box, generic, intrusion_angle=gamma, depths=[0.03, 0.05])
         for offset in [(-10.0, 3.0), (5.0, -7.0)]:
             moved = box.transformed(translation=offset)
             hist = td.force_vs_depth(
-                moved, generic, gamma=gamma, depths=[0.03, 0.05], moment_point=offset
+                moved, generic, intrusion_angle=gamma, depths=[0.03, 0.05], moment_point=offset
             )
             np.testing.assert_allclose(hist.force, base.force, rtol=1e-9, atol=1e-12)
             np.testing.assert_allclose(hist.moment, base.moment, rtol=1e-9, atol=1e-12)
@@ -252,7 +262,7 @@ def test_trailing_faces_carry_nothing(generic):
     body = td.geometry.cylinder(radius=0.02, width=0.01)
     for gamma in np.radians([-90.0, -20.0, 0.0, 45.0, 90.0]):
         hist = td.force_vs_depth(
-            body, generic, gamma=gamma, depths=[0.01, 0.03, 0.08], return_stresses=True
+            body, generic, intrusion_angle=gamma, depths=[0.01, 0.03, 0.08], return_stresses=True
         )
         assert np.all(hist.stresses[:, ~hist.leading] == 0.0)
         dot = body.normals @ td.kinematics.direction_from_intrusion_angle(gamma)
@@ -282,7 +292,7 @@ def test_simulate_translation_equals_force_vs_depth(generic):
     # wedge apex (lowest point) at z = -0.03 in its frame: start with the apex on the surface
     motion = translation(direction=direction, distances=depths / math.sin(gamma), start=(0.0, 0.03))
     sim = td.simulate(body, generic, motion)
-    fvd = td.force_vs_depth(body, generic, gamma=gamma, depths=depths)
+    fvd = td.force_vs_depth(body, generic, intrusion_angle=gamma, depths=depths)
     np.testing.assert_allclose(sim.depth, depths, atol=1e-15)
     np.testing.assert_allclose(sim.force, fvd.force, rtol=1e-9, atol=1e-9)
     np.testing.assert_allclose(sim.area, fvd.area, rtol=1e-12)
@@ -306,7 +316,7 @@ def test_submerged_area_and_shallow_depths(generic):
     # elements count as submerged when their centre is below the surface; a body above the
     # surface (negative depth) feels nothing
     plate = td.geometry.plate(length=0.03, width=0.01)
-    hist = td.force_vs_depth(plate, generic, gamma=np.pi / 2, depths=[-0.01, 0.0, 0.01])
+    hist = td.force_vs_depth(plate, generic, intrusion_angle=np.pi / 2, depths=[-0.01, 0.0, 0.01])
     np.testing.assert_allclose(hist.area, [0.0, 0.0, 3e-4], rtol=1e-12)
     np.testing.assert_allclose(hist.force[:, 1], [0.0, 0.0, 3.0], rtol=1e-12)
 
@@ -322,14 +332,14 @@ def test_every_preset_symmetric_bodies_pushed_down_no_sideways_force(name):
         _box(),
         td.geometry.wedge(length=0.04, height=0.03, width=0.01),
     ):
-        fx, fz = td.force_vs_depth(body, law, gamma=np.pi / 2, depths=[0.05]).force[0]
+        fx, fz = td.force_vs_depth(body, law, intrusion_angle=np.pi / 2, depths=[0.05]).force[0]
         assert fz > 0 and abs(fx) <= 1e-12 * fz
     ends = np.array([[-0.01, -0.006], [0.01, 0.006]])
     forward = td.geometry.polyline(ends, width=0.01, n_elements=5)
     backward = td.geometry.polyline(ends[::-1], width=0.01, n_elements=5)
     for gamma in (np.pi / 2, np.radians(30.0), 0.0, -np.pi / 2):
-        f1 = td.force_vs_depth(forward, law, gamma=gamma, depths=[0.05]).force
-        f2 = td.force_vs_depth(backward, law, gamma=gamma, depths=[0.05]).force
+        f1 = td.force_vs_depth(forward, law, intrusion_angle=gamma, depths=[0.05]).force
+        f2 = td.force_vs_depth(backward, law, intrusion_angle=gamma, depths=[0.05]).force
         np.testing.assert_allclose(f2, f1, rtol=1e-12, atol=1e-12 * np.abs(f1).max())
 
 
@@ -342,7 +352,7 @@ def test_slope_half_faces_parallel_to_the_motion_tie(generic):
     diamond = np.array([[0.0, 0.0], [2.0, 1.0], [0.0, 2.0], [-2.0, 1.0]]) * 0.01
     body = td.geometry.outline(diamond, width=0.01, n_elements=40)
     gamma = math.atan(0.5)
-    hist = td.force_vs_depth(body, generic, gamma=gamma, depths=[0.05])
+    hist = td.force_vs_depth(body, generic, intrusion_angle=gamma, depths=[0.05])
     tangents = np.stack([-body.normals[:, 1], body.normals[:, 0]], -1)
     parallel = np.abs(tangents @ np.array([2.0, -1.0]) / math.sqrt(5)) > 1 - 1e-12
     assert parallel.sum() == 20
@@ -360,7 +370,7 @@ def test_slope_half_faces_parallel_to_the_motion_tie(generic):
 def test_force_history_records(generic):
     body = td.geometry.wedge(length=0.04, height=0.03, width=0.01)
     hist = td.force_vs_depth(
-        body, generic, gamma=0.7, depths=np.linspace(0, 0.05, 6), return_stresses=True
+        body, generic, intrusion_angle=0.7, depths=np.linspace(0, 0.05, 6), return_stresses=True
     )
     assert hist.depth.shape == (6,) and hist.force.shape == (6, 2)
     assert hist.moment.shape == (6,) and hist.area.shape == (6,)

@@ -391,22 +391,24 @@ FORCE_ERRORS = [
     (
         lambda: td.force_vs_depth(_plate(), LAW, depths=[0.01]),
         ValueError,
-        r"give exactly one of gamma .* and direction",
+        r"give exactly one of intrusion_angle .* and direction",
     ),
     (
-        lambda: td.force_vs_depth(_plate(), LAW, gamma=1.0, direction=(1, 0), depths=[0.01]),
+        lambda: td.force_vs_depth(
+            _plate(), LAW, intrusion_angle=1.0, direction=(1, 0), depths=[0.01]
+        ),
         ValueError,
-        r"give exactly one of gamma",
+        r"give exactly one of intrusion_angle",
     ),
     (
-        lambda: td.force_vs_depth(_plate(), LAW, gamma=2.0, depths=[0.01]),
+        lambda: td.force_vs_depth(_plate(), LAW, intrusion_angle=2.0, depths=[0.01]),
         ValueError,
-        r"gamma: expected an intrusion angle in \[-pi/2, pi/2\] rad",
+        r"intrusion_angle: expected an intrusion angle in \[-pi/2, pi/2\] rad",
     ),
     (
-        lambda: td.force_vs_depth(_plate(), LAW, gamma=math.nan, depths=[0.01]),
+        lambda: td.force_vs_depth(_plate(), LAW, intrusion_angle=math.nan, depths=[0.01]),
         ValueError,
-        r"gamma: expected an intrusion angle",
+        r"intrusion_angle: expected an intrusion angle",
     ),
     (
         lambda: td.force_vs_depth(_plate(), LAW, direction=(0, 0), depths=[0.01]),
@@ -416,35 +418,37 @@ FORCE_ERRORS = [
     (
         lambda: td.force_vs_depth(_plate(), LAW, direction=(1, 0, 0), depths=[0.01]),
         ValueError,
-        r"direction: expected a non-zero finite",
+        r"direction: expected two finite numbers \(dx, dz\) for a 2D body",
     ),
     (
-        lambda: td.force_vs_depth(_plate(), LAW, gamma=1.0, depths=[]),
+        lambda: td.force_vs_depth(_plate(), LAW, intrusion_angle=1.0, depths=[]),
         ValueError,
         r"depths: expected a non-empty 1D array \[m\], got shape \(0,\)",
     ),
     (
-        lambda: td.force_vs_depth(_plate(), LAW, gamma=1.0, depths=[[0.1]]),
+        lambda: td.force_vs_depth(_plate(), LAW, intrusion_angle=1.0, depths=[[0.1]]),
         ValueError,
         r"depths: expected a non-empty 1D array",
     ),
     (
-        lambda: td.force_vs_depth(_plate(), LAW, gamma=1.0, depths=[0.0, math.nan]),
+        lambda: td.force_vs_depth(_plate(), LAW, intrusion_angle=1.0, depths=[0.0, math.nan]),
         ValueError,
         r"depths: non-finite values at indices \[1\]",
     ),
     (
-        lambda: td.force_vs_depth("plate", LAW, gamma=1.0, depths=[0.1]),
+        lambda: td.force_vs_depth("plate", LAW, intrusion_angle=1.0, depths=[0.1]),
         TypeError,
         r"body: expected terradyn.geometry.Elements, got str",
     ),
     (
-        lambda: td.force_vs_depth(_plate(), "sand", gamma=1.0, depths=[0.1]),
+        lambda: td.force_vs_depth(_plate(), "sand", intrusion_angle=1.0, depths=[0.1]),
         TypeError,
-        r"law: expected a Material or stress law",
+        r"material: a 2D body needs a Material or 2D stress law",
     ),
     (
-        lambda: td.force_vs_depth(G.stack([_plate(), _plate()]), LAW, gamma=1.0, depths=[0.1]),
+        lambda: td.force_vs_depth(
+            G.stack([_plate(), _plate()]), LAW, intrusion_angle=1.0, depths=[0.1]
+        ),
         ValueError,
         r"body: expected a single body, got a batch of shape \(2,\)",
     ),

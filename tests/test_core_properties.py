@@ -88,7 +88,7 @@ def test_prism_pushed_down_force_proportional_to_depth(length, height, depth, fa
     # only the bottom leads and it sits at one depth: F(lambda d) = lambda F(d), and
     # Fz = alpha_z(0, 90) * length * width * d exactly (literature.md section 2, zeta = 1e6)
     box = td.geometry.box(length=length * CM, height=height * CM, width=WIDTH)
-    hist = td.force_vs_depth(box, LAW, gamma=math.pi / 2, depths=[depth, factor * depth])
+    hist = td.force_vs_depth(box, LAW, intrusion_angle=math.pi / 2, depths=[depth, factor * depth])
     expected = 1e6 * length * CM * WIDTH * np.array([depth, factor * depth])
     _close(hist.force[:, 1], expected, rtol=1e-12)
     assert np.all(np.abs(hist.force[:, 0]) <= 1e-12 * np.abs(expected).max())

@@ -36,13 +36,17 @@ def test_open_u_moving_sideways_and_down_screens_its_left_arm(generic):
     left_arm = np.isclose(body.centres[:, 0], 0.0)
     assert left_arm.sum() == 9
     for gamma in np.radians([20.0, 45.0]):
-        on = td.force_vs_depth(body, generic, gamma=gamma, depths=[0.05], shadowing=True)
-        off = td.force_vs_depth(body, generic, gamma=gamma, depths=[0.05], shadowing=False)
+        on = td.force_vs_depth(body, generic, intrusion_angle=gamma, depths=[0.05], shadowing=True)
+        off = td.force_vs_depth(
+            body, generic, intrusion_angle=gamma, depths=[0.05], shadowing=False
+        )
         np.testing.assert_array_equal(on.screened, left_arm)
         assert not off.screened.any()
         # the shadowed force is the force without the left arm's share
         arm = td.geometry.polyline(np.array([[0, 3], [0, 0]]) * CM, width=0.01, n_elements=9)
-        share = td.force_vs_depth(arm, generic, gamma=gamma, depths=[0.05], shadowing=False)
+        share = td.force_vs_depth(
+            arm, generic, intrusion_angle=gamma, depths=[0.05], shadowing=False
+        )
         np.testing.assert_allclose(on.force, off.force - share.force, rtol=1e-12)
         assert abs(on.force[0, 0]) < abs(off.force[0, 0])
 
@@ -50,7 +54,7 @@ def test_open_u_moving_sideways_and_down_screens_its_left_arm(generic):
 def test_open_u_horizontal_drag_screens_the_trailing_arm(generic):
     # gamma = 0: rays from the left arm run at constant height into the right arm
     body = _open_u()
-    hist = td.force_vs_depth(body, generic, gamma=0.0, depths=[0.05])
+    hist = td.force_vs_depth(body, generic, intrusion_angle=0.0, depths=[0.05])
     left_arm = np.isclose(body.centres[:, 0], 0.0)
     right_arm = np.isclose(body.centres[:, 0], 0.04)
     assert hist.screened[left_arm].all()
@@ -65,7 +69,7 @@ def test_open_w_moving_sideways(generic):
     body = td.geometry.polyline(points, width=0.01, n_elements=40)
     gamma = math.radians(10.0)
     direction = (math.cos(gamma), -math.sin(gamma))
-    hist = td.force_vs_depth(body, generic, gamma=gamma, depths=[0.05])
+    hist = td.force_vs_depth(body, generic, intrusion_angle=gamma, depths=[0.05])
     start, end = body.endpoints()
     segments = list(zip(start.tolist(), end.tolist(), strict=True))
     size = float(body.lengths.max()) * body.count
@@ -92,13 +96,13 @@ def test_closed_u_outline_moving_sideways(generic):
     inner_left = np.isclose(body.centres[:, 0], 0.01) & np.isclose(body.normals[:, 0], 1.0)
     floor = np.isclose(body.centres[:, 1], 0.01) & np.isclose(body.normals[:, 1], 1.0)
     assert inner_left.sum() > 0 and floor.sum() > 0
-    sideways = td.force_vs_depth(body, generic, gamma=0.0, depths=[0.05])
+    sideways = td.force_vs_depth(body, generic, intrusion_angle=0.0, depths=[0.05])
     np.testing.assert_array_equal(sideways.screened, inner_left)
-    rising = td.force_vs_depth(body, generic, gamma=math.radians(-20.0), depths=[0.05])
+    rising = td.force_vs_depth(body, generic, intrusion_angle=math.radians(-20.0), depths=[0.05])
     below = body.centres[:, 1] < 0.03 - 0.03 * math.tan(math.radians(20.0))
     np.testing.assert_array_equal(rising.screened, (inner_left & below) | floor)
     assert (inner_left & ~below).sum() == 3  # centres at 2.17, 2.5, 2.83 cm
-    off = td.force_vs_depth(body, generic, gamma=0.0, depths=[0.05], shadowing=False)
+    off = td.force_vs_depth(body, generic, intrusion_angle=0.0, depths=[0.05], shadowing=False)
     assert not off.screened.any()
     assert off.force[0, 0] < sideways.force[0, 0] < 0  # screening lowers the drag
 
@@ -128,7 +132,7 @@ def test_closed_comb_outline_screens_both_inner_walls(generic):
     body = td.geometry.outline(points, width=0.01, n_elements=80)
     facing = np.isclose(body.normals[:, 0], 1.0)
     inner = facing & (np.isclose(body.centres[:, 0], 0.01) | np.isclose(body.centres[:, 0], 0.03))
-    hist = td.force_vs_depth(body, generic, gamma=0.0, depths=[0.04])
+    hist = td.force_vs_depth(body, generic, intrusion_angle=0.0, depths=[0.04])
     np.testing.assert_array_equal(hist.screened, inner)
 
 
@@ -136,7 +140,7 @@ def test_screening_part_above_the_surface_still_screens(generic):
     # documented rule: the screening part may be above the free surface. The U sunk by 1 cm:
     # the right arm is mostly in the air, the left arm is still screened.
     body = _open_u()
-    hist = td.force_vs_depth(body, generic, gamma=0.0, depths=[0.01])
+    hist = td.force_vs_depth(body, generic, intrusion_angle=0.0, depths=[0.01])
     left_arm = np.isclose(body.centres[:, 0], 0.0)
     assert hist.screened[left_arm].all()
 
@@ -175,8 +179,8 @@ def test_convex_bodies_screen_nothing(generic, name):
 
 def test_shadowing_is_on_by_default_and_screened_elements_lead(generic):
     body = _open_u()
-    default = td.force_vs_depth(body, generic, gamma=0.3, depths=[0.05])
-    on = td.force_vs_depth(body, generic, gamma=0.3, depths=[0.05], shadowing=True)
+    default = td.force_vs_depth(body, generic, intrusion_angle=0.3, depths=[0.05])
+    on = td.force_vs_depth(body, generic, intrusion_angle=0.3, depths=[0.05], shadowing=True)
     np.testing.assert_array_equal(default.force, on.force)
     np.testing.assert_array_equal(default.screened, on.screened)
     assert default.screened.any()

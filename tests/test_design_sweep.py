@@ -49,7 +49,9 @@ def test_batched_sweep_equals_per_shape_core_calls(small_family, small_spec, sma
             width=batch.width,
         )
         for gamma in small_spec.gammas:
-            history = td.force_vs_depth(body, POWDER, gamma=gamma, depths=depths, shadowing=True)
+            history = td.force_vs_depth(
+                body, POWDER, intrusion_angle=gamma, depths=depths, shadowing=True
+            )
             fx, fz = history.force[:, 0], history.force[:, 1]
             assert table["shape"][row] == shape
             assert table["gamma_deg"][row] == pytest.approx(np.degrees(gamma), abs=1e-9)
@@ -275,7 +277,7 @@ def test_core_translation_forces_batch_axis_equals_single_bodies(small_family):
         single = td.geometry.Elements(
             body.centres[i], body.normals[i], body.areas[i], corners=body.corners[i], width=0.01
         )
-        alone = td.force_vs_depth(single, POWDER, gamma=np.radians(20), depths=depths)
+        alone = td.force_vs_depth(single, POWDER, intrusion_angle=np.radians(20), depths=depths)
         np.testing.assert_allclose(batched.force[i], alone.force, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(batched.area[i], alone.area, rtol=1e-12)
     kernel, _ = translation_force_curves(body, POWDER, direction, depths)
@@ -314,7 +316,9 @@ def test_sweep_keeps_the_materials_cohesion(small_family, tmp_path, workers):
             corners=batch.corners[0],
             width=batch.width,
         )
-        alone = td.force_vs_depth(body, cohesive, gamma=np.radians(45), depths=spec.depths)
+        alone = td.force_vs_depth(
+            body, cohesive, intrusion_angle=np.radians(45), depths=spec.depths
+        )
         assert fz[shape] == pytest.approx(alone.force[-1, 1], rel=1e-12)
 
 

@@ -116,7 +116,7 @@ def test_validate_against_its_own_prediction(tmp_path, capsys):
     law = td.materials.get("demo-powder")
     body = td.geometry.plate(length=0.025, width=0.038, attack_angle=np.radians(30))
     depth = np.linspace(0.0, 0.05, 11)
-    force = td.force_vs_depth(body, law, gamma=np.radians(60), depths=depth).force
+    force = td.force_vs_depth(body, law, intrusion_angle=np.radians(60), depths=depth).force
     curve = tmp_path / "curve.csv"
     rows = [f"{d * 100:.10g},{fx:.10g},{fz:.10g}" for d, (fx, fz) in zip(depth, force, strict=True)]
     curve.write_text("depth_cm,fx_N,fz_N\n" + "\n".join(rows) + "\n")
@@ -178,7 +178,7 @@ def test_validate_a_closed_shape_from_csv(tmp_path, capsys):
     )
     body = td.geometry.outline(points * 0.01, width=0.02, n_elements=60)
     depth = np.linspace(0.0, 0.05, 11)
-    force = td.force_vs_depth(body, law, gamma=np.radians(45), depths=depth).force
+    force = td.force_vs_depth(body, law, intrusion_angle=np.radians(45), depths=depth).force
     rows = [f"{d * 100:.12g},{fx:.12g},{fz:.12g}" for d, (fx, fz) in zip(depth, force, strict=True)]
     (tmp_path / "curve.csv").write_text("depth_cm,fx_N,fz_N\n" + "\n".join(rows) + "\n")
     args = [

@@ -52,7 +52,7 @@ def test_validation_of_an_exact_and_a_scaled_curve():
     law = td.materials.get("demo-powder")
     body = td.geometry.curved_plate(chord=0.06, sagitta=0.015, width=0.038)
     depth = np.linspace(0.0, 0.05, 26)
-    exact = td.force_vs_depth(body, law, gamma=math.radians(45), depths=depth).force
+    exact = td.force_vs_depth(body, law, intrusion_angle=math.radians(45), depths=depth).force
     same = validate_forces(body, law, depth=depth, force=exact, gamma=math.radians(45))
     assert same.rmse == {"fx": 0.0, "fz": 0.0} and same.r_squared["fz"] == 1.0
     scaled = validate_forces(body, law, depth=depth, force=1.1 * exact, gamma=math.radians(45))

@@ -233,7 +233,7 @@ def test_material_json_carries_provenance_and_loads(tmp_path, demo_law):
     for term in fit.terms:
         assert loaded.law.coefficient(term) == pytest.approx(fit.coefficients[term], rel=1e-12)
     body = td.geometry.plate(length=0.025, width=0.038)
-    force = td.force_vs_depth(body, loaded, gamma=math.pi / 2, depths=[0.05]).force
+    force = td.force_vs_depth(body, loaded, intrusion_angle=math.pi / 2, depths=[0.05]).force
     assert force[0, 1] == pytest.approx(float(loaded.alpha(0.0, math.pi / 2)[1]) * AREA * 0.05)
 
 

@@ -169,10 +169,13 @@ def extruded_triangles(profile, prism, n_width):
             for triangle in ([p0, p1, p2], [p0, p2, p3]):
                 triangles.append(_oriented(triangle, normal))
                 owner.append(index)
-    if prism.count > len(start) * n_width:  # the two caps (-y, then +y)
+    if prism.count > len(start) * n_width:  # the two caps (-y, then +y), cut here
         polygon = [tuple(point) for point in start]
-        for cap, y in ((0, -width / 2), (1, width / 2)):
-            index = len(start) * n_width + cap
+        for side, y in ((-1.0, -width / 2), (1.0, width / 2)):
+            # extrude cuts each cap into triangle elements of its own: this reference cut
+            # may differ, so its triangles go to the first element of their cap (caps are
+            # parallel to the motions tested here: they never lead, never screen)
+            index = int(np.flatnonzero(prism.normals[:, 1] == side)[0])
             for i, j, k in _ear_clipping(polygon):
                 corners = [np.array([polygon[m][0], y, polygon[m][1]]) for m in (i, j, k)]
                 triangles.append(_oriented(corners, prism.normals[index]))

@@ -219,15 +219,22 @@ def test_primitives_rest_on_z0_by_their_corners(body):
 def test_extrude_and_revolve_give_quadrilateral_corners():
     wedge = td.geometry.wedge(length=0.04, height=0.03, width=0.02, n_elements=6)
     prism = td.geometry.extrude(wedge, n_width=2)
-    assert prism.corners.shape == (6 * 2 + 2, 4, 3)
+    caps = np.abs(prism.normals[:, 1]) == 1
+    assert prism.corners.shape == (6 * 2 + caps.sum(), 4, 3)
     # strips: both ends of their 2D element at both edges of their width band
     start, end = wedge.endpoints()
     strip = prism.corners[0]
     np.testing.assert_array_equal(strip[:, [0, 2]], [start[0], start[0], end[0], end[0]])
     np.testing.assert_allclose(strip[:, 1], [-0.01, 0.0, 0.0, -0.01], atol=1e-18)
-    # a cap: four points of the outline, the apex (lowest) first
-    cap = prism.corners[-1]
-    np.testing.assert_allclose(cap[0], [0.0, 0.01, -0.03], atol=1e-15)
+    # the caps: true triangles of the outline's own points (the last corner repeated),
+    # one per side of the outline less two, the apex (lowest) among their corners
+    assert caps.sum() == 2 * (6 - 2)
+    cap = prism.corners[caps]
+    np.testing.assert_array_equal(cap[:, 3], cap[:, 2])
+    outline = {tuple(point) for point in np.asarray(start)}
+    assert {tuple(point) for point in cap[:, :3][..., [0, 2]].reshape(-1, 2)} <= outline
+    assert cap[..., 2].min() == pytest.approx(-0.03, rel=1e-12)
+    np.testing.assert_allclose(prism.areas[caps].sum(), 2 * 0.5 * 0.04 * 0.03, rtol=1e-12)
     assert prism.lowest_height() == pytest.approx(-0.03, rel=1e-12)
     body = td.geometry.revolve(wedge, n_around=10)
     assert body.corners.shape == (body.count, 4, 3)

@@ -5,7 +5,7 @@ Quick start
 >>> import numpy as np, terradyn as td
 >>> law = td.materials.get("li2013-generic")
 >>> plate = td.geometry.plate(length=0.025, width=0.038, attack_angle=0.0)
->>> hist = td.force_vs_depth(plate, law, gamma=np.radians(90), depths=[0.0, 0.05])
+>>> hist = td.force_vs_depth(plate, law, intrusion_angle=np.radians(90), depths=[0.0, 0.05])
 >>> round(float(hist.force[-1, 1]), 3)     # alpha_z(0, 90 deg) * area * depth [N]
 47.5
 
@@ -36,7 +36,6 @@ _LAZY_MODULES = frozenset(
         "evaluator",
         "experiments",
         "fitting",
-        "forces3d",
         "gravity",
         "io",
         "materials",
@@ -45,7 +44,6 @@ _LAZY_MODULES = frozenset(
         "stepping3d",
         "study",
         "surface",
-        "translation3d",
     }
 )
 
@@ -60,7 +58,6 @@ __all__ = [
     "experiments",
     "fitting",
     "force_vs_depth",
-    "forces3d",
     "geometry",
     "gravity",
     "kinematics",

@@ -60,8 +60,7 @@ import math
 import numpy as np
 
 from terradyn.conventions import PARALLEL_TOLERANCE, frame_2d
-from terradyn.forces import _first_order_table, cohesive_depth, element_stresses
-from terradyn.forces3d import vertical_scale
+from terradyn.forces import _first_order_table, cohesive_depth, element_stresses, vertical_scale
 from terradyn.jit import compiled
 from terradyn.laws.fourier import first_order_alpha
 from terradyn.laws.rft3d import RFT3DLaw, rft3d_stress
@@ -94,7 +93,7 @@ def _not_finite(values):
 
 @compiled
 def _leads_3d(dot, speed2, closed):
-    """The 3D leading test of :mod:`terradyn.forces3d` (as in
+    """The 3D leading test of :mod:`terradyn.forces` (as in
     ``stepping3d._rigid_rft3d_steps``): ``n . v > PARALLEL_TOLERANCE |v|`` on
     squares for a closed body, any motion for an open shell; at rest
     (``|v|^2 = 0``, also by underflow) nothing leads."""
@@ -106,7 +105,7 @@ def _leads_3d(dot, speed2, closed):
 @compiled
 def _facing(nx, ny, nz, dot, closed):
     """The normal (and ``n . v``) of the face that meets the medium: an open
-    shell meets it with the side facing its motion (:mod:`terradyn.forces3d`)."""
+    shell meets it with the side facing its motion (:mod:`terradyn.forces`)."""
     if not closed and dot < 0.0:
         return -nx, -ny, -nz, -dot
     return nx, ny, nz, dot

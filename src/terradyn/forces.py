@@ -1,8 +1,44 @@
-"""THE CORE: element stresses and resultants, vectorised over any batch axes.
+"""THE CORE: element stresses and resultants, in 2D and 3D, vectorised over
+any batch axes.
+
+One :func:`element_stresses` and one :func:`resultants` serve both dimensions:
+the last axis of the arrays (2 for the x-z plane, 3 for space) decides.
+
+2D (``normals`` of shape ``(..., n, 2)``): the Li 2013 Fourier law on the
+angles of :mod:`terradyn.conventions`; a first-order Fourier law takes one
+compiled loop (:func:`_first_order_stress_loop`), any other law the blocked
+NumPy path of :func:`stress_per_depth`.
+
+3D (``normals`` of shape ``(..., n, 3)``), the 3D form of the same rules:
+
+* A face of a closed body leads when ``n . v > PARALLEL_TOLERANCE |v|``
+  (the same tolerance as in 2D): faces parallel to their motion, such as the
+  side wall of a footpad pushed straight down, carry no stress.
+* An element of an open (two-sided) shell meets the medium with the face
+  that looks along its motion: its normal is flipped where ``n . v < 0``, and
+  every moving element leads (as 2D open profiles do).
+* The quasi-static stress is ``law.stress_per_depth(n, v/|v|) * (depth +
+  c)`` with the 3D law of :func:`terradyn.laws.as_law3d` (a 2D law through
+  the Treers et al. 2021 projection).
+
+In both dimensions:
+
+* Only submerged elements (centre below the free surface, ``depth > 0``)
+  carry stress.
+* The cohesive offset [Pa] of the material (:func:`cohesive_offset`) enters
+  as the extra depth ``c = offset / alpha_z`` of every submerged element,
+  ``alpha_z`` the law's stress per depth on a horizontal face pushed
+  straight down (:func:`cohesive_depth`): the stress intercept at zero
+  depth, along the direction of the frictional stress.
+* Dynamic RFT (Agarwal, Karsai, Goldman and Kamrin 2021, Sci. Adv.): the
+  inertial stress ``-lambda rho (v . n)^2 n`` on leading submerged elements,
+  opposing the normal motion [Pa] (``n`` the face meeting the medium); it is
+  added when ``inertia`` (``lambda rho`` [kg/m^3]) is non-zero.
 
 The functions here trust their inputs (shapes as documented, unit normals,
 finite or deliberately NaN values); the friendly layer in
-:mod:`terradyn.translation` and :mod:`terradyn.stepping` validate.  NaN in gives NaN out.
+:mod:`terradyn.translation` and :mod:`terradyn.stepping` validate.  NaN in
+gives NaN out.
 """
 
 from __future__ import annotations
@@ -10,6 +46,7 @@ from __future__ import annotations
 import numpy as np
 
 from terradyn.conventions import (
+    PARALLEL_TOLERANCE,
     angles_from_cosines,
     element_frame,
     frame_2d,
@@ -17,9 +54,18 @@ from terradyn.conventions import (
 )
 from terradyn.jit import compiled
 from terradyn.laws.fourier import FourierLaw, first_order_alpha
+from terradyn.laws.projection import as_law3d
 from terradyn.material import Material
 
-__all__ = ["cohesive_depth", "element_stresses", "resultants", "stress_per_depth"]
+__all__ = [
+    "cohesive_depth",
+    "cohesive_offset",
+    "element_stresses",
+    "facing_normals",
+    "resultants",
+    "stress_per_depth",
+    "vertical_scale",
+]
 
 
 #: elements per block of the NumPy path (laws without a compiled table): small
@@ -119,9 +165,7 @@ def _motion_part(leading, motion_shape):
     """``leading`` of the shape of normals and velocities alone (as the NumPy path
     gives it): it does not vary along axes that only depths or masks add."""
     extra = leading.ndim - len(motion_shape)
-    index = (0,) * extra + tuple(
-        slice(0, 1) if size == 1 else slice(None) for size in motion_shape
-    )
+    index = (0,) * extra + tuple(slice(0, 1) if size == 1 else slice(None) for size in motion_shape)
     part = leading[index].reshape(motion_shape)
     return part[()] if motion_shape == () else part
 
@@ -181,31 +225,133 @@ def stress_per_depth(normals, velocities, law, *, closed=True):
     return per_depth.reshape((*shape, 2)), leading.reshape(shape)
 
 
-def element_stresses(normals, velocities, depths, law, *, closed=True, active=None):
-    """Stress on each element: ``alpha(beta, gamma) * (depth + c)`` on leading,
-    submerged (and, if given, active) elements, zero elsewhere; ``c`` is the
-    material's :attr:`~terradyn.Material.cohesive_depth` (0 unless it has a
-    cohesive offset).
+def cohesive_offset(material):
+    """Cohesive offset of a material [Pa]: the stress intercept at zero depth
+    of a horizontal plate pushed straight down; 0 for a bare law.
+
+    The one place the core reads the field, so that its name is written once.
+    """
+    return float(getattr(material, "cohesion", 0.0) or 0.0)
+
+
+def vertical_scale(law):
+    """``alpha_z`` of a horizontal face pushed straight down [N/m^3].
 
     Parameters
     ----------
-    normals : numpy.ndarray, shape (..., n, 2)
-        Unit normals [-].
-    velocities : numpy.ndarray, shape (..., n, 2)
+    law : 2D or 3D stress law, or Material
+        A 3D law (``stress_per_depth(normals, directions)``) or a 2D law
+        (``alpha(beta, gamma)``, at ``beta = 0``, ``gamma = 90 deg``).
+
+    Returns
+    -------
+    float
+    """
+    if hasattr(law, "stress_per_depth"):
+        down = np.array([0.0, 0.0, -1.0])
+        return float(law.stress_per_depth(down, down)[2])
+    return float(law.alpha(0.0, np.pi / 2)[1])
+
+
+def cohesive_depth(material, *, law=None):
+    """Extra depth [m] that a cohesive offset adds to every submerged element:
+    ``cohesive_offset(material) / vertical_scale(law)`` (0 without an offset).
+
+    Parameters
+    ----------
+    material : Material or stress law
+        Where the offset comes from (:func:`cohesive_offset`).
+    law : stress law, optional
+        The law whose vertical scale sets the depth: the material's own 2D
+        law by default; the 3D law actually used in 3D (its projection, for
+        a 2D law).
+
+    Returns
+    -------
+    float
+    """
+    offset = cohesive_offset(material)
+    if not offset:
+        return 0.0
+    return offset / vertical_scale(material if law is None else law)
+
+
+def facing_normals(normals, velocities, *, closed=True):
+    """Normals of the faces that meet the medium, and which elements lead.
+
+    Parameters
+    ----------
+    normals : numpy.ndarray, shape (..., n, d)
+        Unit normals [-], ``d`` = 2 or 3.
+    velocities : numpy.ndarray, shape (..., n, d)
         Element velocities [m/s].
-    depths : numpy.ndarray, shape (..., n)
-        Depth of each element centre below the free surface, >= 0 [m].
-    law : stress law
-        ``alpha(beta, gamma) -> (alpha_x, alpha_z)`` [N/m^3].
     closed : bool
-        See :func:`stress_per_depth`.
+        Closed body (outward normals) or open two-sided shell.
+
+    Returns
+    -------
+    normals : numpy.ndarray, shape (..., n, d)
+        Flipped toward the motion for an open shell.
+    leading : numpy.ndarray of bool, shape (..., n)
+        The 3D leading test (module notes); in 2D, :func:`element_stresses`
+        takes ``leading`` from :mod:`terradyn.conventions` instead.
+    normal_speed : numpy.ndarray, shape (..., n)
+        ``n . v`` with the returned normals [m/s].
+    """
+    normals, velocities = np.broadcast_arrays(
+        np.asarray(normals, dtype=float), np.asarray(velocities, dtype=float)
+    )
+    speed = np.linalg.norm(velocities, axis=-1)
+    dot = np.sum(normals * velocities, axis=-1)
+    if closed:
+        return normals, dot > PARALLEL_TOLERANCE * speed, dot
+    flip = np.where(dot < 0, -1.0, 1.0)
+    return normals * flip[..., None], speed > 0, dot * flip
+
+
+def _dimension(normals, name="normals"):
+    d = np.shape(normals)[-1] if np.ndim(normals) else 0
+    if d not in (2, 3):
+        raise ValueError(f"{name}: expected a last axis of 2 (x, z) or 3 (x, y, z), got {d}")
+    return d
+
+
+def element_stresses(normals, velocities, depths, material, *, closed=True, inertia=0.0,
+                     active=None):  # fmt: skip
+    """Stress on each element [Pa], in 2D or 3D: quasi-static RFT
+    ``stress per depth * (depth + c)`` on leading, submerged (and, if given,
+    active) elements, zero elsewhere, plus the optional inertial stress.
+
+    ``c`` is :func:`cohesive_depth` (0 unless the material has a cohesive
+    offset); module notes for the rules.
+
+    Parameters
+    ----------
+    normals : numpy.ndarray, shape (..., n, d)
+        Unit normals in the fixed frame [-]; ``d`` = 2 (x, z) or 3.
+    velocities : numpy.ndarray, shape (..., n, d)
+        Element velocities [m/s] (broadcasting).
+    depths : numpy.ndarray, shape (..., n)
+        Depth of each element centre below the free surface [m]; <= 0 is
+        out of the medium.
+    material : Material or stress law
+        2D: ``alpha(beta, gamma) -> (alpha_x, alpha_z)`` [N/m^3].  3D: a 3D
+        law, a 2D law (Treers et al. 2021 projection) or a Material
+        (:func:`terradyn.laws.as_law3d`).  A :class:`~terradyn.Material`
+        also supplies its cohesive offset.
+    closed : bool
+        True (default) for a closed body; False for open profiles and
+        shells, on which every moving element leads.
+    inertia : float
+        ``lambda rho`` [kg/m^3] of the dynamic-RFT inertial stress; 0 for
+        quasi-static RFT.
     active : numpy.ndarray of bool, shape (..., n), optional
         Extra mask, e.g. not screened by shadowing.
 
     Returns
     -------
-    stresses : numpy.ndarray, shape (..., n, 2)
-        (x, z) stress vectors [Pa].
+    stresses : numpy.ndarray, shape (..., n, d)
+        Stress vectors on the body [Pa], in the fixed frame.
     leading : numpy.ndarray of bool, shape (..., n)
 
     Examples
@@ -217,46 +363,100 @@ def element_stresses(normals, velocities, depths, law, *, closed=True, active=No
     100000.0
     >>> abs(float(s[0, 0])) < 1e-9              # cos(90 deg) is 6e-17: rounding only
     True
+    >>> from terradyn.laws import RFT3DLaw
+    >>> s, lead = element_stresses([[0, 0, -1.0]], [[0, 0, -1.0]], [0.1], RFT3DLaw(1e6))
+    >>> (s.round(1) + 0.0).tolist()          # + 0.0 turns -0.0 into 0.0
+    [[0.0, 0.0, 87576.1]]
     """
-    table = _first_order_table(law)
+    if _dimension(normals) == 3:
+        return _stresses_3d(normals, velocities, depths, material, closed=closed,
+                            inertia=inertia, active=active)  # fmt: skip
+    table = _first_order_table(material)
     if table is not None:
-        return _compiled_stresses(normals, velocities, depths, active, law, table, closed)
-    per_depth, leading = stress_per_depth(normals, velocities, law, closed=closed)
-    depths = np.asarray(depths, dtype=float)
-    weight = (depths + cohesive_depth(law)) * (depths > 0)  # NaN * False is NaN: NaN stays NaN
+        stresses, leading = _compiled_stresses(
+            normals, velocities, depths, active, material, table, closed
+        )
+    else:
+        per_depth, leading = stress_per_depth(normals, velocities, material, closed=closed)
+        depths = np.asarray(depths, dtype=float)
+        # NaN * False is NaN: NaN stays NaN
+        weight = (depths + cohesive_depth(material)) * (depths > 0)
+        if active is not None:
+            weight = weight * np.asarray(active)
+        stresses = per_depth * weight[..., None]
+    if inertia:
+        stresses = stresses + _inertial(normals, velocities, depths, leading, closed, inertia,
+                                        active)  # fmt: skip
+    return stresses, leading
+
+
+def _inertial(normals, velocities, depths, leading, closed, inertia, active):
+    """``-inertia (n . v)^2 n`` on leading, submerged, active elements [Pa]."""
+    facing, _, normal_speed = facing_normals(normals, velocities, closed=closed)
+    mask = leading & (np.asarray(depths, dtype=float) > 0)
     if active is not None:
-        weight = weight * np.asarray(active)
-    return per_depth * weight[..., None], leading
+        mask = mask & np.asarray(active, dtype=bool)
+    return -(float(inertia) * normal_speed**2 * mask)[..., None] * facing
 
 
-def cohesive_depth(law):
-    """Extra depth [m] that a cohesive offset adds to every submerged element:
-    :attr:`terradyn.Material.cohesive_depth`, 0 for a bare law."""
-    return float(getattr(law, "cohesive_depth", 0.0))
+def _stresses_3d(normals, velocities, depths, material, *, closed, inertia, active):
+    """The 3D branch of :func:`element_stresses` (module notes)."""
+    law = as_law3d(material)
+    normals, leading, normal_speed = facing_normals(normals, velocities, closed=closed)
+    velocities = np.asarray(velocities, dtype=float)
+    speed = np.linalg.norm(velocities, axis=-1)
+    directions = velocities / np.where(speed > 0, speed, 1.0)[..., None]
+    per_depth = law.stress_per_depth(normals, directions)
+    depths = np.asarray(depths, dtype=float)
+    submerged = depths > 0
+    effective = depths
+    offset = cohesive_depth(material, law=law)
+    if offset:
+        effective = depths + offset
+    mask = leading & submerged
+    if active is not None:
+        mask = mask & np.asarray(active, dtype=bool)
+    # multiply by masks (not np.where) so that NaN inputs stay NaN
+    weight = effective * mask  # NaN * False is NaN: NaN depths stay NaN
+    stresses = per_depth * weight[..., None]
+    if inertia:
+        stresses = stresses - (float(inertia) * normal_speed**2 * mask)[..., None] * normals
+    return stresses, leading
 
 
-def resultants(stresses, areas, centres, point=(0.0, 0.0)):
-    """Net force and moment of element stresses.
+def resultants(stresses, areas, centres, point=None):
+    """Net force and moment of element stresses, in 2D or 3D.
 
     Parameters
     ----------
-    stresses : numpy.ndarray, shape (..., n, 2)
-        [Pa].
+    stresses : numpy.ndarray, shape (..., n, d)
+        [Pa]; ``d`` = 2 (x, z) or 3.
     areas : numpy.ndarray, shape (..., n)
         [m^2].
-    centres : numpy.ndarray, shape (..., n, 2)
+    centres : numpy.ndarray, shape (..., n, d)
         Element centres [m], same frame as ``point``.
-    point : array_like, shape (..., 2)
-        Point the moment is taken about [m].
+    point : array_like, shape (..., d), optional
+        Point the moment is taken about [m] (default the origin).
 
     Returns
     -------
-    force : numpy.ndarray, shape (..., 2)
-        (Fx, Fz) [N].
-    moment : numpy.ndarray, shape (...)
-        ``sum (r_x F_z - r_z F_x)`` [N m], counter-clockwise positive.
+    force : numpy.ndarray, shape (..., d)
+        [N]: (Fx, Fz) in 2D.
+    moment : numpy.ndarray, shape (...) in 2D, (..., 3) in 3D
+        2D: ``sum (r_x F_z - r_z F_x)`` [N m], counter-clockwise positive
+        (about -y); 3D: ``sum r x F`` [N m].
+
+    Examples
+    --------
+    >>> force, moment = resultants([[0.0, 2.0]], [0.5], [[3.0, 0.0]])
+    >>> force.tolist(), float(moment)          # F = (0, 1) N at x = 3 m
+    ([0.0, 1.0], 3.0)
     """
     forces = np.asarray(stresses) * np.asarray(areas)[..., None]
-    r = np.asarray(centres) - np.asarray(point, dtype=float)[..., None, :]
+    r = np.asarray(centres, dtype=float)
+    if point is not None:
+        r = r - np.asarray(point, dtype=float)[..., None, :]
+    if forces.shape[-1] == 3:
+        return forces.sum(axis=-2), np.cross(r, forces).sum(axis=-2)
     moment = np.sum(r[..., 0] * forces[..., 1] - r[..., 1] * forces[..., 0], axis=-1)
     return forces.sum(axis=-2), moment

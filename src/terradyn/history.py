@@ -1,5 +1,5 @@
-"""The force and moment history of a body along its motion (the value that
-:mod:`terradyn.translation` and :mod:`terradyn.stepping` return)."""
+"""The force and moment history of a body along its motion, in 2D and 3D (the
+value that :mod:`terradyn.translation` and :mod:`terradyn.stepping` return)."""
 
 from __future__ import annotations
 
@@ -9,26 +9,38 @@ import numpy as np
 
 __all__ = ["ForceHistory"]
 
+_FIELDS = ("depth", "force", "moment", "area", "leading", "screened", "stresses")
+
 
 @dataclass(frozen=True)
 class ForceHistory:
-    """Forces on a body along its motion.
+    """Forces on a body along its motion (2D or 3D: ``d`` = 2 or 3).
 
     Attributes
     ----------
     depth : numpy.ndarray, shape (..., k)
-        Depth of the body's lowest point below the free surface [m]
-        (negative when it is above).
-    force : numpy.ndarray, shape (..., k, 2)
-        (Fx, Fz) in the fixed frame [N].
-    moment : numpy.ndarray, shape (..., k)
-        Moment about the body-fixed ``moment_point`` [N m], counter-clockwise.
+        Depth of the body's lowest point below the free surface [m] (its
+        lowest corner when the body carries its corners, else its lowest
+        element centre; negative when it is above).
+    force : numpy.ndarray, shape (..., k, d)
+        In the fixed frame [N]: (Fx, Fz) in 2D, (Fx, Fy, Fz) in 3D.
+    moment : numpy.ndarray, shape (..., k) in 2D, (..., k, 3) in 3D
+        About the body-fixed ``moment_point`` [N m]; in 2D counter-clockwise
+        (about -y).
     area : numpy.ndarray, shape (..., k)
         Submerged area (elements whose centre is below the surface) [m^2].
     leading, screened : numpy.ndarray of bool, shape (..., n) or (..., k, n)
-        Elements that lead, and leading elements screened by shadowing.
-    stresses : numpy.ndarray, shape (..., k, n, 2) or None
+        Elements that lead, and leading elements screened by shadowing: the
+        same at every depth of a translation (``(..., n)``), per step when
+        stepping (``(..., k, n)``).
+    stresses : numpy.ndarray, shape (..., k, n, d) or None
         Per-element stresses [Pa], when asked for.
+
+    Notes
+    -----
+    The arrays are read-only.  The constructor copies what it is given; the
+    core builds the value from arrays it has just computed without copying
+    them (:meth:`_fresh`).
     """
 
     depth: np.ndarray
@@ -40,9 +52,31 @@ class ForceHistory:
     stresses: np.ndarray | None = None
 
     def __post_init__(self):
-        for name in ("depth", "force", "moment", "area", "leading", "screened", "stresses"):
+        for name in _FIELDS:
             value = getattr(self, name)
             if value is not None:
                 value = np.array(value)
                 value.setflags(write=False)
                 object.__setattr__(self, name, value)
+
+    @classmethod
+    def _fresh(cls, depth, force, moment, area, leading, screened, stresses=None):
+        """A history of arrays that nobody else holds, marked read-only in place
+        (no copy).  For the core only: an argument that is a view of a caller's
+        array must be copied first (a read-only view, as from
+        ``numpy.broadcast_to``, is kept as it is only if its base is private)."""
+        history = object.__new__(cls)
+        for name, value in zip(
+            _FIELDS, (depth, force, moment, area, leading, screened, stresses), strict=True
+        ):
+            if value is not None:
+                value = np.asarray(value)
+                if value.flags.writeable:
+                    value.setflags(write=False)
+            object.__setattr__(history, name, value)
+        return history
+
+    @property
+    def dimension(self):
+        """2 or 3: the last axis of :attr:`force`."""
+        return int(self.force.shape[-1])

@@ -114,7 +114,7 @@ class Material:
         """Depth whose frictional stress equals the cohesive offset [m]:
         ``cohesion / alpha_z(0, 90 deg)``.  The core adds it to the depth of
         every submerged leading element, so the offset acts along each
-        element's frictional stress (as in :mod:`terradyn.forces3d`)."""
+        element's frictional stress (as in :mod:`terradyn.forces`)."""
         return self.cohesion / self.vertical_scale if self.cohesion else 0.0
 
 

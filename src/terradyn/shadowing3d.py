@@ -2,7 +2,7 @@
 of it, along its own direction of motion, is screened and carries no stress.
 
 This is the 3D counterpart of :mod:`terradyn.shadowing` (2D rule) and of the
-parallel-ray kernel :func:`terradyn.design.kernel.screened_translation`.
+parallel-ray kernel :func:`terradyn.shadowing.screened_translation`.
 
 The rule
 --------
@@ -57,7 +57,7 @@ outside) only triangles with ``n_k . d <= PARALLEL_TOLERANCE`` (that do not
 lead) are obstacles: a ray that leaves a closed body can be stopped only
 where it enters the body again, on a face with ``n . d < 0``; it meets an
 exiting face (or an edge or vertex of one) only after, or together with, such
-an entry.  This is the argument of :mod:`terradyn.design.kernel` for 2D.  On
+an entry.  This is the argument of :mod:`terradyn.shadowing` for 2D.  On
 an open (two-sided) shell every triangle is an obstacle.
 
 General rays
@@ -77,12 +77,71 @@ import numpy as np
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.jit import compiled
 
-__all__ = ["body_size", "screened_3d", "screened_translation_3d", "triangle_frames"]
+__all__ = [
+    "body_size",
+    "element_triangles",
+    "screened_3d",
+    "screened_translation_3d",
+    "triangle_frames",
+]
 
 #: barycentric tolerance: a hit within it of an edge or a vertex counts [-]
 BARYCENTRIC_TOLERANCE = 1e-9
 #: the ray starts this fraction of the body's size beyond the centroid [-]
 START_TOLERANCE = 1e-9
+
+
+def element_triangles(corners, normals, areas):
+    """The obstacle triangles of a body's elements, wound along their normals.
+
+    A triangle (``p = 3``) is its own obstacle; a quad (``p = 4``, corners in
+    order around it) is split into ``(0, 1, 2)`` and ``(0, 2, 3)``, both
+    owned by the element (a quad with a repeated last corner is a triangle
+    plus a zero-area one).  Each triangle is wound so that ``(b - a) x (c -
+    a)`` points along its element's normal, as :func:`screened_translation_3d`
+    needs on closed bodies; padding (zero area) gives zero-area triangles,
+    which never screen.
+
+    Parameters
+    ----------
+    corners : numpy.ndarray, shape (n, p, 3)
+        Corner points of each element [m], ``p`` = 3 or 4.
+    normals : numpy.ndarray, shape (n, 3)
+        Unit normals of the elements [-].
+    areas : numpy.ndarray, shape (n,)
+        Element areas [m^2]; 0 marks padding.
+
+    Returns
+    -------
+    triangles : numpy.ndarray, shape (m, 3, 3)
+        [m]; ``m = n`` for triangles, ``2 n`` for quads.
+    owner : numpy.ndarray of int64, shape (m,)
+        The element of each triangle.
+
+    Examples
+    --------
+    >>> square = np.array([[[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 0]]], dtype=float)
+    >>> triangles, owner = element_triangles(square, [[0, 0, 1.0]], [1.0])
+    >>> owner.tolist(), np.cross(*(triangles[:, 1:] - triangles[:, :1]).transpose(1, 0, 2))[:, 2]
+    ([0, 0], array([1., 1.]))
+    """
+    corners = np.asarray(corners, dtype=float)
+    normals = np.asarray(normals, dtype=float)
+    n, p = corners.shape[:2]
+    if corners.ndim != 3 or corners.shape[2] != 3 or p not in (3, 4):
+        raise ValueError(f"corners: expected shape (n, 3 or 4, 3), got {corners.shape}")
+    if p == 3:
+        triangles = corners.copy()
+        owner = np.arange(n, dtype=np.int64)
+    else:
+        triangles = np.concatenate([corners[:, [0, 1, 2]], corners[:, [0, 2, 3]]])
+        owner = np.tile(np.arange(n, dtype=np.int64), 2)
+    cross = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
+    backward = np.einsum("ij,ij->i", cross, normals[owner]) < 0
+    triangles[backward] = triangles[backward][:, [0, 2, 1]]
+    padding = ~(np.asarray(areas)[owner] > 0)
+    triangles[padding] = 0.0
+    return triangles, owner
 
 
 def _as_inputs(centres, triangles, owner, leading):

@@ -5,10 +5,10 @@ law this is one compiled pass over steps and elements (:mod:`terradyn.jit`)
 that stores nothing per element but the leading set; any other law (a 2D law
 through the Treers projection, for instance) is vectorised with NumPy over
 (steps, elements) in chunks that bound memory.  The tests hold the two
-kernels equal, and both equal to :func:`terradyn.forces3d.element_stresses_3d`
+kernels equal, and both equal to :func:`terradyn.forces.element_stresses`
 step by step.  Time integrators
 (:mod:`terradyn.dynamics.touchdown`) call
-:func:`terradyn.forces3d.element_stresses_3d` directly.
+:func:`terradyn.forces.element_stresses` directly.
 
 A quasi-static run (``inertia=False``) at a Froude number ``Fr = v^2 / (g
 L)`` above :data:`INERTIAL_FROUDE` (about 1.5: above it inertial drag
@@ -20,13 +20,13 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
 
 import numpy as np
 
 from terradyn.conventions import PARALLEL_TOLERANCE
-from terradyn.forces3d import vertical_scale
+from terradyn.forces import vertical_scale
 from terradyn.geometry.elements import Elements
+from terradyn.history import ForceHistory
 from terradyn.jit import compiled
 from terradyn.kinematics import Motion
 from terradyn.laws.projection import as_law3d
@@ -35,7 +35,6 @@ from terradyn.material import EARTH_GRAVITY
 
 __all__ = [
     "INERTIAL_FROUDE",
-    "ForceHistory3D",
     "InertiaWarning",
     "froude_number",
     "medium_parameters",
@@ -51,45 +50,6 @@ CHUNK_ELEMENTS = 1 << 16
 
 class InertiaWarning(UserWarning):
     """A quasi-static run in a regime where inertia dominates."""
-
-
-@dataclass(frozen=True)
-class ForceHistory3D:
-    """Forces on a 3D body along its motion.
-
-    Attributes
-    ----------
-    depth : numpy.ndarray, shape (k,)
-        Depth of the body's lowest point below the surface [m]: its lowest
-        corner when the body carries its corners (meshes, primitives), else
-        its lowest element centroid
-        (negative above it).
-    force : numpy.ndarray, shape (k, 3)
-        [N] in the fixed frame.
-    moment : numpy.ndarray, shape (k, 3)
-        About the moment point [N m].
-    area : numpy.ndarray, shape (k,)
-        Submerged area (centroid below the surface) [m^2].
-    leading : numpy.ndarray of bool, shape (k, n), or (n,) for a translation
-        (:mod:`terradyn.translation3d`: the same at every depth)
-    stresses : numpy.ndarray, shape (k, n, 3) or None
-        Per-element stresses [Pa], when asked for.
-    """
-
-    depth: np.ndarray
-    force: np.ndarray
-    moment: np.ndarray
-    area: np.ndarray
-    leading: np.ndarray
-    stresses: np.ndarray | None = None
-
-    def __post_init__(self):
-        for name in ("depth", "force", "moment", "area", "leading", "stresses"):
-            value = getattr(self, name)
-            if value is not None:
-                value = np.array(value)
-                value.setflags(write=False)
-                object.__setattr__(self, name, value)
 
 
 def froude_number(speed, gravity, length):
@@ -167,7 +127,7 @@ def _rigid_rft3d_steps(
 
     Per step and element: the body-frame centroid and normal rotated by the
     step's matrix, the velocity ``v0 + omega x (R r)``, the leading test and
-    the open-shell flip of :mod:`terradyn.forces3d`, then on leading,
+    the open-shell flip of :mod:`terradyn.forces`, then on leading,
     submerged elements :func:`~terradyn.laws.rft3d.rft3d_stress` times the
     depth (plus ``extra_depth``, the cohesive depth), the inertial stress
     ``-inertia (n . v)^2 n``, and the sums of force and moment about the
@@ -402,7 +362,9 @@ def simulate_3d(
 
     Returns
     -------
-    ForceHistory3D
+    ForceHistory
+        3D: ``force`` and ``moment`` (k, 3); ``screened`` all False (no
+        shadowing here).
 
     Warns
     -----
@@ -452,9 +414,9 @@ def simulate_3d(
             float(extra_depth), float(inertial), return_stresses, force, moment, area, lowest,
             leading, stresses_out if return_stresses else np.empty((0, 0, 3)),
         )  # fmt: skip
-        return ForceHistory3D(
+        return ForceHistory._fresh(
             surface_height - _lowest_points(body, motion, matrices, lowest),
-            force, moment, area, leading, stresses_out,
+            force, moment, area, leading, np.zeros_like(leading), stresses_out,
         )  # fmt: skip
     screen = _Screen(body)
     rows = max(1, CHUNK_ELEMENTS // max(1, n))
@@ -476,7 +438,9 @@ def simulate_3d(
         if return_stresses:
             stresses_out[part] = stresses
     lowest = _lowest_points(body, motion, matrices, lowest)
-    return ForceHistory3D(surface_height - lowest, force, moment, area, leading, stresses_out)
+    return ForceHistory._fresh(
+        surface_height - lowest, force, moment, area, leading, np.zeros_like(leading), stresses_out
+    )
 
 
 def _kind(value):

@@ -6,7 +6,7 @@ The leg carries its share ``m`` of the lander's mass on a rigid footpad (any
 3D :class:`~terradyn.geometry.Elements`) that keeps its orientation.  At
 ``t = 0`` the pad's lowest point touches the free surface and the leg moves
 at ``velocity``.  Newton's law ``m a = F(x, v) - m g z`` with the RFT force
-``F`` of :func:`terradyn.forces3d.element_stresses_3d` (quasi-static, plus
+``F`` of :func:`terradyn.forces.element_stresses` (quasi-static, plus
 the dynamic-RFT inertial term when asked) is integrated with
 :func:`scipy.integrate.solve_ivp` (DOP853).  The run ends when the leg stops
 sinking: the event ``v_z = -STOP_TOLERANCE |v|`` (crossing upward), which is
@@ -46,7 +46,7 @@ from scipy.integrate import solve_ivp
 
 from terradyn.checks import positive
 from terradyn.conventions import PARALLEL_TOLERANCE
-from terradyn.forces3d import element_stresses_3d
+from terradyn.forces import element_stresses
 from terradyn.geometry.elements import Elements
 from terradyn.gravity import at_gravity, surface_gravity
 from terradyn.material import Material
@@ -209,9 +209,10 @@ class _Ground:
         positions = np.atleast_2d(positions)
         velocities = np.broadcast_to(self.clean(velocities), positions.shape)
         centres = self.pad.centres + positions[:, None, :]
-        stresses, _ = element_stresses_3d(
+        # self.law is the medium (a Material brings its cohesive offset to the core)
+        stresses, _ = element_stresses(
             self.pad.normals, velocities[:, None, :], self.surface_height - centres[..., 2],
-            self.law, closed=self.pad.closed, cohesion=self.cohesion, inertia=self.inertia,
+            self.law, closed=self.pad.closed, inertia=self.inertia,
         )  # fmt: skip
         return np.einsum("kni,n->ki", stresses, self.pad.areas)
 
@@ -329,7 +330,7 @@ def touchdown(
     max_time = positive(max_time, "max_time", unit="s")
     g = material.gravity if gravity is None else surface_gravity(gravity)
     medium = at_gravity(material, g)
-    law, cohesion, inertial, _ = medium_parameters(medium, inertia=inertia)
+    _, cohesion, inertial, _ = medium_parameters(medium, inertia=inertia)
     pad = leg.footpad
     size = float(pad.size())
     speed = float(np.linalg.norm(velocity))
@@ -338,7 +339,7 @@ def touchdown(
         _warn_froude(speed, g, size, stacklevel=2)
     reference_speed = max(speed, np.sqrt(g * size))
     ground = _Ground(
-        pad, law, surface_height=surface_height, cohesion=cohesion, inertia=inertial,
+        pad, medium, surface_height=surface_height, cohesion=cohesion, inertia=inertial,
         noise_floor=1e-9 * reference_speed,
     )  # fmt: skip
     start = np.array([0.0, 0.0, surface_height - float(pad.lowest_height())])

@@ -269,7 +269,11 @@ def simulate_experiment(
             # an edge-on plate (beta = -gamma), whose collinear elements would
             # otherwise screen one another
             history = force_vs_depth(
-                body, material, gamma=gamma, depths=np.maximum(lowest, 0.0), shadowing=False
+                body,
+                material,
+                intrusion_angle=gamma,
+                depths=np.maximum(lowest, 0.0),
+                shadowing=False,
             )
             layers = _layers(centre, lowest, protocol, surface_layer, bottom_layer)
             law_force = history.force * (layers * ramp)[:, None]

@@ -70,7 +70,7 @@ def validate_forces(body, material, *, depth, force, gamma, shadowing=True):
     >>> law = td.materials.get("li2013-generic")
     >>> body = td.geometry.plate(length=0.025, width=0.038)
     >>> depth = np.linspace(0.0, 0.05, 6)
-    >>> exact = td.force_vs_depth(body, law, gamma=np.pi / 2, depths=depth).force
+    >>> exact = td.force_vs_depth(body, law, intrusion_angle=np.pi / 2, depths=depth).force
     >>> v = validate_forces(body, law, depth=depth, force=exact, gamma=np.pi / 2)
     >>> v.rmse["fz"], v.r_squared["fz"]
     (0.0, 1.0)
@@ -83,7 +83,9 @@ def validate_forces(body, material, *, depth, force, gamma, shadowing=True):
         )
     if depth.size < 2:
         raise ValueError(f"depth: expected at least 2 points, got {depth.size}")
-    predicted = force_vs_depth(body, material, gamma=gamma, depths=depth, shadowing=shadowing).force
+    predicted = force_vs_depth(
+        body, material, intrusion_angle=gamma, depths=depth, shadowing=shadowing
+    ).force
     rmse, normalised, r_squared = {}, {}, {}
     for index, name in enumerate(("fx", "fz")):
         measured = force[:, index]

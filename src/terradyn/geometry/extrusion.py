@@ -4,14 +4,16 @@ The 2D body lives in the x-z plane (:mod:`terradyn.geometry`); the prism
 spans ``y`` from ``-width/2`` to ``+width/2`` of the profile's out-of-plane
 width.  Each 2D element becomes ``n_width`` flat strips with the 2D normal
 ``(n_x, 0, n_z)``; a closed outline also gets its two end caps (normals
-``-y`` and ``+y``), each one element at the outline's centroid with the
-outline's area.  A cap is exact for a fully submerged cap and approximate
-while the surface cuts it (it only meets the medium in motion along ``y``).
+``-y``, then ``+y``), each cut into true triangles of the outline's own
+points (a constrained Delaunay triangulation, so that non-convex outlines
+are exact too): their areas sum to the outline's area, and their corners
+are the cap's true shape (for the lowest point, shadowing and clipping).
+Caps only meet the medium in motion with a part along ``y``; motion in the
+x-z plane never makes them lead.
 
 Corners: each strip is a rectangle (``p = 4``, counter-clockwise seen from
-outside); a cap, a polygon of many sides, gets four of its outline's points
-(the lowest, rightmost, highest and leftmost, in that order), so that the
-body's lowest point is exact.
+outside); a cap triangle has ``p = 4`` as well, its three corners
+(counter-clockwise seen from outside) with the last one repeated.
 """
 
 from __future__ import annotations
@@ -23,11 +25,48 @@ from terradyn.geometry.elements import Elements
 __all__ = ["extrude"]
 
 
-def _centroid_and_area(start, end):
-    cross = start[:, 0] * end[:, 1] - end[:, 0] * start[:, 1]
-    area = 0.5 * cross.sum()
-    centroid = ((start + end) * cross[:, None]).sum(axis=0) / (6.0 * area)
-    return centroid, abs(area)
+def _cap_triangles(points):
+    """Triangles ``(m, 3, 2)`` of the simple polygon ``points`` (x, z), cut at
+    its own vertices (shapely's constrained Delaunay triangulation)."""
+    import shapely
+
+    polygon = shapely.Polygon(points)
+    if not polygon.is_valid:
+        raise ValueError(
+            "profile: the outline crosses itself; its end caps cannot be triangulated "
+            f"({shapely.is_valid_reason(polygon)}); use caps=False"
+        )
+    parts = shapely.get_parts(shapely.constrained_delaunay_triangles(polygon))
+    rings = shapely.get_coordinates(shapely.get_exterior_ring(parts)).reshape(len(parts), 4, 2)
+    return rings[:, :3]
+
+
+def _caps(start, width):
+    """Both end caps as triangles: centroids, normals, areas and corners
+    ``(p = 4)`` wound counter-clockwise seen from outside."""
+    triangles = _cap_triangles(start)  # (m, 3, 2) in (x, z)
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    # (b - a) x (c - a) of points (x, y, z) has the y component -(cross in (x, z))
+    cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    keep = cross != 0.0
+    triangles, cross = triangles[keep], cross[keep]
+    m = len(triangles)
+    centroid = triangles.mean(axis=1)  # (m, 2)
+    area = 0.5 * np.abs(cross)
+    parts = []
+    for side, y_side in ((-1.0, -width / 2), (1.0, width / 2)):
+        # outward normal (0, side, 0): its y component of (b - a) x (c - a) is -cross
+        wound = np.where((-cross * side > 0)[:, None, None], triangles, triangles[:, [0, 2, 1]])
+        points = np.stack(
+            [wound[..., 0], np.full((m, 3), y_side), wound[..., 1]], axis=-1
+        )  # (m, 3, 3)
+        parts.append((
+            np.column_stack([centroid[:, 0], np.full(m, y_side), centroid[:, 1]]),
+            np.tile([0.0, side, 0.0], (m, 1)),
+            area,
+            np.concatenate([points, points[:, 2:]], axis=1),
+        ))  # fmt: skip
+    return tuple(np.concatenate(values) for values in zip(*parts, strict=True))
 
 
 def extrude(profile, *, n_width=1, caps=True):
@@ -54,8 +93,8 @@ def extrude(profile, *, n_width=1, caps=True):
     >>> import terradyn as td
     >>> square = td.geometry.outline([[0, 0], [1, 0], [1, 1], [0, 1]], width=2.0)
     >>> prism = extrude(square)
-    >>> prism.count, float(prism.areas.sum())      # 4 sides of 1 x 2, two caps of 1
-    (6, 10.0)
+    >>> prism.count, float(prism.areas.sum())  # 4 sides of 1 x 2, two caps of 2 triangles
+    (8, 10.0)
     """
     if not isinstance(profile, Elements) or profile.dimension != 2:
         raise TypeError(f"profile: expected 2D terradyn.geometry.Elements, got {_kind(profile)}")
@@ -104,23 +143,10 @@ def extrude(profile, *, n_width=1, caps=True):
     ).reshape(-1, 4, 3)
     closed = profile.closed
     if closed and caps:
-        centroid, area = _centroid_and_area(start, end)
-        cap_centres = np.array(
-            [[centroid[0], -width / 2, centroid[1]], [centroid[0], width / 2, centroid[1]]]
-        )
+        cap_centres, cap_normals, cap_areas, cap_corners = _caps(start, width)
         centres = np.vstack([centres, cap_centres])
-        normals = np.vstack([normals, [[0.0, -1.0, 0.0], [0.0, 1.0, 0.0]]])
-        areas = np.concatenate([areas, [area, area]])
-        extremes = start[
-            [np.argmin(start[:, 1]), np.argmax(start[:, 0]), np.argmax(start[:, 1]),
-             np.argmin(start[:, 0])]
-        ]  # fmt: skip
-        cap_corners = np.stack(
-            [
-                np.column_stack([extremes[:, 0], np.full(4, y_side), extremes[:, 1]])
-                for y_side in (-width / 2, width / 2)
-            ]
-        )
+        normals = np.vstack([normals, cap_normals])
+        areas = np.concatenate([areas, cap_areas])
         corners = np.concatenate([corners, cap_corners])
     return Elements(centres, normals, areas, closed=closed, corners=corners)
 

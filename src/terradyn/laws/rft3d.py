@@ -361,7 +361,7 @@ class RFT3DLaw:
         """Stress per unit depth on an element facing its motion.
 
         Trusts its inputs: unit normals, unit velocity directions; no leading
-        test (see :func:`terradyn.forces3d.element_stresses_3d`).  An upward
+        test (see :func:`terradyn.forces.element_stresses`).  An upward
         normal is replaced by its reverse (module notes).
 
         Parameters

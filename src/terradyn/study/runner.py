@@ -229,7 +229,7 @@ def run_study(
             corners=batch.corners[0],
             width=batch.width,
         )
-        history = force_vs_depth(body, main_material, gamma=curve_gamma, depths=depths)
+        history = force_vs_depth(body, main_material, intrusion_angle=curve_gamma, depths=depths)
         curves[label] = (depths, history.force[:, 0], history.force[:, 1])
     paths = {}
 

@@ -134,7 +134,7 @@ def run(args):
     gamma = np.radians(gamma_deg)
     depths = np.linspace(0.0, depth, args.steps)
     history = force_vs_depth(
-        body, material, gamma=gamma, depths=depths, shadowing=not args.no_shadowing
+        body, material, intrusion_angle=gamma, depths=depths, shadowing=not args.no_shadowing
     )
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
