@@ -19,11 +19,11 @@ import time
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+from terradyn.stepping3d import simulate_3d
 
 from terradyn.geometry import sphere
 from terradyn.kinematics import Motion
 from terradyn.laws.rft3d import AGARWAL2023_COEFFICIENTS, RFT3DLaw
-from terradyn.stepping3d import simulate_3d
 
 C = AGARWAL2023_COEFFICIENTS.tolist()
 

@@ -22,12 +22,12 @@ import warnings
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+from terradyn.stepping3d import simulate_3d
 
 from terradyn.evaluator import Evaluator
 from terradyn.geometry import Elements, sphere
 from terradyn.kinematics import Motion
 from terradyn.laws.rft3d import RFT3DLaw
-from terradyn.stepping3d import simulate_3d
 
 
 def best_time(function, calls, repeats=7):

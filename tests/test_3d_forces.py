@@ -13,7 +13,8 @@ from terradyn.geometry import Elements, concatenate, cone, disk, extrude, solid_
 from terradyn.kinematics import Motion, translation
 from terradyn.laws import ProjectedLaw, RFT3DLaw
 from terradyn.laws.rft3d import local_alpha
-from terradyn.stepping3d import InertiaWarning, simulate_3d
+from terradyn.medium import InertiaWarning
+from terradyn.stepping import simulate
 
 GENERIC = td.materials.get("li2013-generic")
 SLOW = 0.01  # m/s: Froude number far below 1.5 for these bodies
@@ -50,7 +51,7 @@ def test_prism_in_plane_gives_the_2d_forces(profile, gamma_deg, material):
     positions = np.stack([np.zeros(4), np.zeros(4), -depths - lowest], axis=-1)
     velocity = np.array([np.cos(gamma), 0.0, -np.sin(gamma)]) * SLOW
     motion = Motion(positions, Rotation.identity(), velocity, np.zeros(3))
-    got = simulate_3d(prism, ProjectedLaw(law), motion)
+    got = simulate(prism, ProjectedLaw(law), motion)
     scale = np.abs(expected.force).max()
     assert got.force[:, [0, 2]] == pytest.approx(expected.force, abs=1e-9 * scale)
     assert np.abs(got.force[:, 1]).max() <= 1e-9 * scale
@@ -61,21 +62,21 @@ def test_disk_pushed_down_hand_value():
     pad = disk(diameter=2 * radius, n_around=n)
     bottom_area = n / 2 * radius**2 * np.sin(2 * np.pi / n)
     for law, scale in ((RFT3DLaw(1.0e6), 0.875760758e6), (ProjectedLaw(GENERIC), 1.0e6)):
-        h = simulate_3d(pad, law, _down([depth]))
+        h = simulate(pad, law, _down([depth]))
         assert h.force[0] == pytest.approx([0.0, 0.0, scale * bottom_area * depth], abs=1e-9)
         assert h.depth[0] == pytest.approx(depth)
 
 
 def test_box_walls_parallel_to_the_motion_carry_nothing():
     body = solid_box(length=0.04, width=0.03, height=0.02, divisions=(3, 3, 3))
-    h = simulate_3d(body, RFT3DLaw(1.0e6), _down([0.05]), return_stresses=True)
+    h = simulate(body, RFT3DLaw(1.0e6), _down([0.05]), return_stresses=True)
     sides = np.abs(body.normals[:, 2]) < 0.5
     assert np.all(h.stresses[0, sides] == 0.0)
     assert not h.leading[0, sides].any()
     assert h.force[0, 0] == 0.0 and h.force[0, 1] == 0.0
     # pushed along +x: only the front wall (normal +x) leads, over its submerged part
     motion = translation(direction=[1, 0, 0], distances=[0.0], start=(0, 0, -0.05), speed=SLOW)
-    h = simulate_3d(body, RFT3DLaw(1.0e6), motion)
+    h = simulate(body, RFT3DLaw(1.0e6), motion)
     front = body.normals[:, 0] > 0.999
     assert h.leading[0].tolist() == front.tolist()
     # front wall: 0.03 x 0.02 at mean depth 0.05 - 0.01; alpha = (-0.19184, 0, 0.074614) xi
@@ -90,7 +91,7 @@ def test_box_walls_parallel_to_the_motion_carry_nothing():
 def test_wall_moved_along_its_face_feels_nothing():
     wall = Elements([[0.0, 0.0, -0.05]], [[0.0, 1.0, 0.0]], [1e-3])
     motion = translation(direction=[1, 0, 0], distances=[0.0], speed=SLOW)
-    assert np.all(simulate_3d(wall, RFT3DLaw(1e6), motion).force == 0.0)
+    assert np.all(simulate(wall, RFT3DLaw(1e6), motion).force == 0.0)
 
 
 @settings(max_examples=25, deadline=None)
@@ -103,8 +104,8 @@ def test_rotating_body_and_motion_about_z_rotates_the_force(turn, tilt, spin):
     omega = np.array([0.0, spin, 0.2]) * SLOW
     motion = Motion(positions, Rotation.from_euler("x", 0.2), velocity, omega)
     for law in (RFT3DLaw(1e6), ProjectedLaw(GENERIC)):
-        a = simulate_3d(body, law, motion)
-        b = simulate_3d(body, law, motion.rotated(rotation))
+        a = simulate(body, law, motion)
+        b = simulate(body, law, motion.rotated(rotation))
         scale = np.abs(a.force).max() + 1e-12
         assert b.force == pytest.approx(rotation.apply(np.array(a.force)), abs=1e-9 * scale)
 
@@ -117,7 +118,7 @@ def test_mirror_motion_gives_mirror_force():
                             speed=SLOW)  # fmt: skip
         back = translation(direction=[1, -0.4, -1], distances=[0.0], start=(0, 0, -0.03),
                               speed=SLOW)  # fmt: skip
-        a, b = simulate_3d(body, law, go), simulate_3d(body, law, back)
+        a, b = simulate(body, law, go), simulate(body, law, back)
         assert b.force[0] == pytest.approx(a.force[0] * mirror, rel=1e-9)
 
 
@@ -160,14 +161,14 @@ def test_vectorised_path_matches_a_plain_loop():
     orientations = Rotation.from_euler("xyz", [[0, 0, 0], [0.1, 0.2, 0.3], [0.3, -0.2, 1.0]])
     motion = Motion(positions, orientations, [0.005, 0.002, -0.01], [0.1, -0.2, 0.3])
     law = RFT3DLaw(1e6)
-    got = simulate_3d(body, law, motion).force
+    got = simulate(body, law, motion).force
     assert got == pytest.approx(_loop_force(body, motion, law), rel=1e-10, abs=1e-9)
 
 
 def test_moment_about_a_point():
     pad = disk(diameter=0.1, n_around=32)
     motion = _down([0.03], start=(0.1, 0.0, 0.0))
-    h = simulate_3d(pad, RFT3DLaw(1e6), motion, moment_point=(-0.1, 0.0, 0.0))
+    h = simulate(pad, RFT3DLaw(1e6), motion, moment_point=(-0.1, 0.0, 0.0))
     fz = h.force[0, 2]
     # about the fixed origin: r = (0.1, 0, 0) from it, r x (0, 0, Fz) = (0, -0.1 Fz, 0)
     assert h.moment[0] == pytest.approx([0.0, -0.1 * fz, 0.0], abs=1e-9 * fz)
@@ -176,8 +177,8 @@ def test_moment_about_a_point():
 def test_zero_area_padding_changes_nothing():
     pad = disk(diameter=0.1, n_around=16)
     padding = Elements([[0.0, 0.0, -1.0]], [[0.0, 0.0, -1.0]], [0.0])
-    a = simulate_3d(pad, RFT3DLaw(1e6), _down([0.02]))
-    b = simulate_3d(concatenate([pad, padding]), RFT3DLaw(1e6), _down([0.02]))
+    a = simulate(pad, RFT3DLaw(1e6), _down([0.02]))
+    b = simulate(concatenate([pad, padding]), RFT3DLaw(1e6), _down([0.02]))
     assert np.array_equal(a.force, b.force)
 
 
@@ -185,8 +186,8 @@ def test_open_shell_meets_the_medium_with_either_side():
     plate = extrude(td.geometry.plate(length=0.02, width=0.03))
     up = translation(direction=[0, 0, 1], distances=[0.0], start=(0, 0, -0.05), speed=SLOW)
     down = translation(direction=[0, 0, -1], distances=[0.0], start=(0, 0, -0.05), speed=SLOW)
-    a = simulate_3d(plate, RFT3DLaw(1e6), down).force[0]
-    b = simulate_3d(plate, RFT3DLaw(1e6), up).force[0]
+    a = simulate(plate, RFT3DLaw(1e6), down).force[0]
+    b = simulate(plate, RFT3DLaw(1e6), up).force[0]
     assert a[2] == pytest.approx(0.875760758e6 * 6e-4 * 0.05)
     assert b[2] < 0
 
@@ -196,8 +197,8 @@ def test_inertial_term_hand_value():
     pad = disk(diameter=2 * radius, n_around=n)
     area = n / 2 * radius**2 * np.sin(2 * np.pi / n)
     material = td.Material(name="m", law=RFT3DLaw(1e6), density=1500.0, inertia_coefficient=2.0)
-    quasi = simulate_3d(pad, material, _down([depth], speed=0.01)).force[0, 2]
-    fast = simulate_3d(pad, material, _down([depth], speed=speed), inertia=True).force[0, 2]
+    quasi = simulate(pad, material, _down([depth], speed=0.01)).force[0, 2]
+    fast = simulate(pad, material, _down([depth], speed=speed), inertia=True).force[0, 2]
     # lambda rho (v.n)^2 A, opposing the downward motion
     assert fast - quasi == pytest.approx(2.0 * 1500.0 * speed**2 * area, rel=1e-12)
 
@@ -207,17 +208,17 @@ def test_cohesive_offset_adds_its_stress():
     pad = disk(diameter=2 * radius, n_around=n)
     area = n / 2 * radius**2 * np.sin(2 * np.pi / n)
     material = td.Material(name="m", law=RFT3DLaw(1e6), cohesion=500.0)
-    fz = simulate_3d(pad, material, _down([depth])).force[0, 2]
+    fz = simulate(pad, material, _down([depth])).force[0, 2]
     assert fz == pytest.approx(0.875760758e6 * area * depth + 500.0 * area, rel=1e-9)
 
 
 def test_inertia_needs_density_and_lambda():
     pad = disk(diameter=0.1)
     with pytest.raises(ValueError, match="density"):
-        simulate_3d(pad, GENERIC, _down([0.01]), inertia=True)
+        simulate(pad, GENERIC, _down([0.01]), inertia=True)
     no_lambda = td.Material(name="m", law=GENERIC.law, density=1500.0)
     with pytest.raises(ValueError, match="inertia_coefficient"):
-        simulate_3d(pad, no_lambda, _down([0.01]), inertia=True)
+        simulate(pad, no_lambda, _down([0.01]), inertia=True)
 
 
 def test_fast_quasi_static_run_warns_with_the_froude_number():
@@ -226,17 +227,20 @@ def test_fast_quasi_static_run_warns_with_the_froude_number():
     speed = 2.0
     expected = speed**2 / (9.81 * size)
     with pytest.warns(InertiaWarning, match=f"Fr = v\\^2/\\(g L\\) = {expected:.3g}"):
-        simulate_3d(pad, GENERIC, _down([0.01], speed=speed))
+        simulate(pad, GENERIC, _down([0.01], speed=speed))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        simulate_3d(pad, GENERIC, _down([0.01], speed=0.1))
+        simulate(pad, GENERIC, _down([0.01], speed=0.1))
 
 
 def test_friendly_layer_errors():
-    with pytest.raises(TypeError, match="body"):
-        simulate_3d(td.geometry.plate(length=0.1, width=0.1), GENERIC, _down([0.0]))
+    # one simulate for 2D and 3D: a 2D body is fine, a 3D motion for it is not
+    with pytest.raises(ValueError, match=r"^motion: expected a 2D motion for a 2D body, got a 3D"):
+        simulate(td.geometry.plate(length=0.1, width=0.1), GENERIC, _down([0.0]))
+    with pytest.raises(TypeError, match=r"^body: expected terradyn\.geometry\.Elements"):
+        simulate(object(), GENERIC, _down([0.0]))
     with pytest.raises(TypeError, match="motion"):
-        simulate_3d(disk(diameter=0.1), GENERIC, [0.0])
+        simulate(disk(diameter=0.1), GENERIC, [0.0])
     with pytest.raises(ValueError, match="direction"):
         translation(direction=[0, 0, 0], distances=[0.0])
     with pytest.raises(ValueError, match="orientations"):
@@ -250,8 +254,8 @@ def test_permuting_elements_changes_nothing_and_stresses_sum_to_the_force():
     orientation = Rotation.from_euler("y", 0.3)
     motion = Motion([[0.0, 0.0, -0.03]], orientation, [0.004, 0.001, -0.01], [0.0, 0.1, 0.0])
     law = ProjectedLaw(GENERIC)
-    a = simulate_3d(body, law, motion, return_stresses=True)
-    b = simulate_3d(shuffled, law, motion)
+    a = simulate(body, law, motion, return_stresses=True)
+    b = simulate(shuffled, law, motion)
     assert b.force == pytest.approx(a.force, rel=1e-12)
     assert b.moment == pytest.approx(a.moment, rel=1e-12, abs=1e-15)
     total = (a.stresses[0] * body.areas[:, None]).sum(axis=0)
@@ -271,7 +275,7 @@ def test_depth_is_that_of_the_lowest_vertex():
     ball = sphere(radius=0.05, n_around=12, n_rings=7)
     motion = translation(direction=[0, 0, -1], distances=[0.0, 0.01, 0.03], speed=0.01)
     for law in (RFT3DLaw(1.0e6), ProjectedLaw(GENERIC)):
-        h = simulate_3d(ball, law, motion)
+        h = simulate(ball, law, motion)
         np.testing.assert_allclose(h.depth, [0.0, 0.01, 0.03], atol=1e-15)
     assert -float(ball.centres[:, 2].min()) < -0.001  # the centroids alone would say less
     length = 0.04
@@ -281,5 +285,5 @@ def test_depth_is_that_of_the_lowest_vertex():
         orientation=Rotation.from_euler("y", 30, degrees=True),
     )  # fmt: skip
     for law in (RFT3DLaw(1.0e6), ProjectedLaw(GENERIC)):
-        h = simulate_3d(block, law, tilted)
+        h = simulate(block, law, tilted)
         assert h.depth[0] == pytest.approx(0.02 + length / 2 * np.sin(np.radians(30)), abs=1e-12)

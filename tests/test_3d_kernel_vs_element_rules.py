@@ -17,7 +17,8 @@ import terradyn as td
 from terradyn.forces3d import element_stresses_3d, resultants_3d
 from terradyn.kinematics import Motion, point_velocities
 from terradyn.laws import RFT3DLaw
-from terradyn.stepping3d import medium_parameters, simulate_3d
+from terradyn.medium import medium_parameters
+from terradyn.stepping import simulate
 
 MATERIAL = dataclasses.replace(
     td.materials.get("poppy-cp"), cohesion=120.0, density=1300.0, inertia_coefficient=0.8
@@ -59,7 +60,7 @@ def test_kernel_equals_the_element_function_step_by_step(body, inertia, material
     point = np.array([0.01, -0.02, 0.005])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # Froude warnings of the quasi-static case
-        history = simulate_3d(
+        history = simulate(
             body, material, motion, inertia=inertia, return_stresses=True, moment_point=point
         )
     assert np.count_nonzero(np.abs(history.force).max(axis=1)) >= 3  # not a vacuous check
@@ -109,8 +110,8 @@ def test_compiled_kernel_equals_the_numpy_kernel():
     motion = _motion(seed=3, k=40)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        fast = simulate_3d(body, law, motion, return_stresses=True, moment_point=[0, 0, 0.01])
-        slow = simulate_3d(body, Wrapped(law), motion, return_stresses=True,
+        fast = simulate(body, law, motion, return_stresses=True, moment_point=[0, 0, 0.01])
+        slow = simulate(body, Wrapped(law), motion, return_stresses=True,
                            moment_point=[0, 0, 0.01])  # fmt: skip
     assert np.count_nonzero(fast.leading) > 20 and np.abs(fast.force).max() > 0
     np.testing.assert_array_equal(fast.leading, slow.leading)
@@ -137,8 +138,8 @@ def test_zero_area_padding_changes_nothing(law):
     motion = _motion(seed=9, k=12)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        want = simulate_3d(bare, law, motion, moment_point=[0.01, 0, 0])
-        got = simulate_3d(padded, law, motion, moment_point=[0.01, 0, 0])
+        want = simulate(bare, law, motion, moment_point=[0.01, 0, 0])
+        got = simulate(padded, law, motion, moment_point=[0.01, 0, 0])
     assert np.abs(want.force).max() > 0
     np.testing.assert_allclose(got.force, want.force, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(got.moment, want.moment, rtol=1e-12, atol=1e-15)
@@ -155,8 +156,8 @@ def test_a_body_without_corners_uses_its_centroids():
     motion = _motion(seed=10, k=4)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        a = simulate_3d(bare, RFT3DLaw(6e5), motion)
-        b = simulate_3d(empty, RFT3DLaw(6e5), motion)
+        a = simulate(bare, RFT3DLaw(6e5), motion)
+        b = simulate(empty, RFT3DLaw(6e5), motion)
     np.testing.assert_array_equal(a.depth, b.depth)
 
 
@@ -175,5 +176,5 @@ def test_an_element_on_the_spin_axis_gives_no_nan():
     for law in (RFT3DLaw(6e5), td.materials.get("poppy-cp")):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            history = simulate_3d(cone, law, motion)
+            history = simulate(cone, law, motion)
         assert np.isfinite(history.force).all() and np.isfinite(history.moment).all()

@@ -19,8 +19,9 @@ from terradyn.geometry.mesh import from_triangles
 from terradyn.kinematics import translation
 from terradyn.laws import RFT3DLaw
 from terradyn.laws.projection import ProjectedLaw
+from terradyn.medium import InertiaWarning
 from terradyn.shadowing import screened
-from terradyn.stepping3d import InertiaWarning, simulate_3d
+from terradyn.stepping import simulate
 from terradyn.translation import translation_forces
 from terradyn.translation3d import force_vs_depth_3d, translation_forces_3d
 
@@ -124,7 +125,7 @@ def _stepped(body, law, direction, depths, *, moment_point, inertia=False, speed
     motion = translation(
         direction=direction, distances=depths / -direction[2], start=start, speed=speed
     )
-    return simulate_3d(body, law, motion, moment_point=moment_point, inertia=inertia)
+    return simulate(body, law, motion, moment_point=moment_point, inertia=inertia)
 
 
 @pytest.mark.parametrize("name", sorted(BODIES))

@@ -11,7 +11,6 @@ from scipy.spatial.transform import Rotation
 import terradyn as td
 from terradyn.geometry import extrude
 from terradyn.kinematics import Motion
-from terradyn.stepping3d import simulate_3d
 
 COHESION = 150.0  # Pa
 LAW = dataclasses.replace(td.materials.get("li2013-generic"), cohesion=COHESION)
@@ -68,5 +67,5 @@ def test_prism_in_plane_gives_the_2d_forces_with_cohesion():
     positions = np.stack([np.zeros(2), np.zeros(2), -depths - lowest], axis=-1)
     velocity = np.array([np.cos(gamma), 0.0, -np.sin(gamma)]) * 1e-3
     motion = Motion(positions, Rotation.identity(), velocity, np.zeros(3))
-    got = simulate_3d(extrude(profile), LAW, motion)
+    got = td.simulate(extrude(profile), LAW, motion)
     np.testing.assert_allclose(got.force[:, [0, 2]], expected.force, rtol=1e-9, atol=1e-9)

@@ -128,7 +128,7 @@ def test_simulate_with_rotation_equals_loop(shape):
     omegas = 0.8 * np.sin(4 * t) - 0.3
     motion = Motion(positions, angles, velocities, omegas)
     for shadowing in (True, False):
-        hist = td.simulate(body, law, motion, shadowing=shadowing, surface_height=0.004)
+        hist = td.simulate(body, law, motion, shadowing=shadowing, surface=0.004)
         forces, moments = [], []
         for step in range(k):
             c, s = math.cos(angles[step]), math.sin(angles[step])

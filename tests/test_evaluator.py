@@ -8,11 +8,13 @@ from scipy.spatial.transform import Rotation
 
 import terradyn as td
 from terradyn.evaluator import Evaluator
+from terradyn.forces3d import element_stresses_3d, resultants_3d
 from terradyn.geometry import Elements, disk, plate, solid_box, sphere
-from terradyn.kinematics import Motion
+from terradyn.kinematics import Motion, point_velocities
 from terradyn.laws import ProjectedLaw, RFT3DLaw
+from terradyn.medium import medium_parameters
 from terradyn.stepping import simulate
-from terradyn.stepping3d import simulate_3d
+from terradyn.surface import FlatSurface, as_surface
 
 RELATIVE = 1e-12
 LI = td.materials.get("li2013-generic")
@@ -32,11 +34,25 @@ def _poses(count, seed, *, depth=0.03, speed=0.2, spin=3.0):
     return positions, rotations.as_matrix(), velocities, omegas
 
 
-def _reference_3d(body, material, pose, **options):
+def _reference_3d(body, material, pose, *, inertia=False, moment_point=None, surface=0.0):
+    # the element function of the core (simulate's 3D steps run the evaluator's own kernel,
+    # so the reference is terradyn.forces3d, independent of it); and simulate must agree
     position, matrix, velocity, omega = pose
+    law, cohesion, inertial, _ = medium_parameters(material, inertia=inertia)
+    offsets = body.centres @ matrix.T
+    velocities = point_velocities(velocity, omega, offsets)
+    stresses, _ = element_stresses_3d(
+        body.normals @ matrix.T, velocities, as_surface(surface).depth(offsets + position), law,
+        closed=body.closed, cohesion=cohesion, inertia=inertial,
+    )  # fmt: skip
+    point = np.zeros(3) if moment_point is None else np.asarray(moment_point, dtype=float)
+    force, moment = resultants_3d(stresses, body.areas, offsets, matrix @ point)
     motion = Motion(position[None], Rotation.from_matrix(matrix), velocity[None], omega[None])
-    history = simulate_3d(body, material, motion, **options)
-    return history.force[0], history.moment[0]
+    history = simulate(body, material, motion, inertia=inertia, moment_point=moment_point,
+                       surface=surface)  # fmt: skip
+    _assert_close(history.force[0], force, np.abs(force).max())
+    _assert_close(history.moment[0], moment, np.abs(moment).max())
+    return force, moment
 
 
 def _assert_close(actual, expected, scale):
@@ -46,16 +62,16 @@ def _assert_close(actual, expected, scale):
     )
 
 
-def _check_3d(body, material, *, inertia=False, moment_point=None, surface_height=0.0, seed=0):
+def _check_3d(body, material, *, inertia=False, moment_point=None, surface=0.0, seed=0):
     evaluator = Evaluator(body, material, inertia=inertia, moment_point=moment_point,
-                          surface_height=surface_height)  # fmt: skip
+                          surface=surface)  # fmt: skip
     positions, matrices, velocities, omegas = _poses(6, seed)
     nonzero = 0
     for pose in zip(positions, matrices, velocities, omegas, strict=True):
         force, moment = evaluator.evaluate(*pose)
         expected_force, expected_moment = _reference_3d(
             body, material, pose, inertia=inertia, moment_point=moment_point,
-            surface_height=surface_height,
+            surface=surface,
         )  # fmt: skip
         scale = np.abs(expected_force).max()
         nonzero += scale > 0
@@ -65,24 +81,24 @@ def _check_3d(body, material, *, inertia=False, moment_point=None, surface_heigh
     return evaluator
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.medium.InertiaWarning")
 def test_sphere_with_cohesion_and_inertia_equals_simulate_3d():
     body = sphere(radius=0.05, n_around=24, n_rings=12)
     evaluator = _check_3d(body, _rft_material(), inertia=True, moment_point=[0.01, -0.02, 0.03])
     assert evaluator.compiled
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.medium.InertiaWarning")
 def test_tilted_box_with_cohesion_and_inertia_equals_simulate_3d():
     tilt = Rotation.from_euler("xyz", [0.3, -0.4, 0.2])
     body = solid_box(length=0.08, width=0.05, height=0.03).transformed(
         rotation=tilt, translation=(0.01, 0.0, 0.02)
     )
     _check_3d(body, _rft_material(), inertia=True, seed=1)
-    _check_3d(body, _rft_material(), inertia=False, surface_height=0.01, seed=2)
+    _check_3d(body, _rft_material(), inertia=False, surface=FlatSurface(0.01), seed=2)
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.medium.InertiaWarning")
 def test_open_disk_equals_simulate_3d():
     pad = disk(diameter=0.1, thickness=0.01, n_around=24)
     shell = Elements(pad.centres, pad.normals, pad.areas, closed=False)
@@ -95,7 +111,7 @@ def test_open_disk_equals_simulate_3d():
     assert not np.allclose(open_force, closed_force)
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.medium.InertiaWarning")
 @pytest.mark.parametrize("closed", [True, False])
 def test_projected_law_equals_simulate_3d(closed):
     body = sphere(radius=0.04, n_around=16, n_rings=8)
@@ -141,8 +157,8 @@ def test_2d_equals_simulate_without_shadowing(material, two_sided):
     body = Elements(outline.centres, outline.normals, outline.areas, closed=not two_sided,
                     width=outline.width)
     motion = _motion_2d(12, seed=7)
-    history = simulate(body, material, motion, shadowing=False, surface_height=0.005)
-    evaluator = Evaluator(body, material, surface_height=0.005)
+    history = simulate(body, material, motion, shadowing=False, surface=0.005)
+    evaluator = Evaluator(body, material, surface=FlatSurface(0.005))
     assert evaluator.compiled == (not isinstance(material, _AngleOnlyLaw))
     scale = np.abs(history.force).max()
     moment_scale = np.abs(history.moment).max()
@@ -172,7 +188,7 @@ def test_2d_moment_point_moves_with_the_body():
     assert abs(moment_p - expected) <= RELATIVE * np.abs(force).max()
 
 
-@pytest.mark.filterwarnings("ignore::terradyn.stepping3d.InertiaWarning")
+@pytest.mark.filterwarnings("ignore::terradyn.medium.InertiaWarning")
 @pytest.mark.parametrize(
     "material",
     [_rft_material(), td.Material("li-dense", LI.law, density=1400.0, inertia_coefficient=1.0)],
@@ -195,7 +211,7 @@ def test_3d_batch_equals_a_loop_of_single_evaluations(material):
         _assert_close(forces[k], force, 0.01 * np.abs(force).max())
         _assert_close(moments[k], moment, 0.01 * np.abs(moment).max())
         shifted = Evaluator(body, material, inertia=True, moment_point=[0.0, 0.0, 0.01],
-                            surface_height=heights[k])  # fmt: skip
+                            surface=heights[k])  # fmt: skip
         force, moment = shifted.evaluate(positions[k], matrices[k], velocities[k], omegas[k])
         # a different compiled caller may contract a * b + c differently: rounding only
         _assert_close(out[0][k], force, 0.01 * np.abs(force).max())
@@ -382,8 +398,8 @@ def test_invalid_inputs_name_the_argument():
         flat.evaluate(np.zeros(2), 0.0, np.zeros(2), np.zeros(3))
     with pytest.raises(ValueError, match=r"^rest_speed: expected a finite number >= 0"):
         Evaluator(body, RFT3DLaw(1.0e6), rest_speed=-1.0)
-    with pytest.raises(ValueError, match=r"^surface_height"):
-        Evaluator(body, RFT3DLaw(1.0e6), surface_height=np.nan)
+    with pytest.raises(ValueError, match=r"^surface: expected a finite height"):
+        Evaluator(body, RFT3DLaw(1.0e6), surface=np.nan)
     with pytest.raises(ValueError, match=r"^moment_point: expected shape"):
         Evaluator(body, RFT3DLaw(1.0e6), moment_point=[0.0, 0.0])
     with pytest.raises(ValueError, match=r"^density"):

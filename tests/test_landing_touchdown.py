@@ -8,7 +8,7 @@ import terradyn as td
 from terradyn.dynamics import LanderLeg, touchdown
 from terradyn.gravity import SURFACE_GRAVITY, at_gravity, surface_gravity
 from terradyn.laws import RFT3DLaw
-from terradyn.stepping3d import InertiaWarning
+from terradyn.medium import InertiaWarning
 
 N, RADIUS = 24, 0.15
 AREA = N / 2 * RADIUS**2 * np.sin(2 * np.pi / N)  # bottom polygon of the disk pad [m^2]

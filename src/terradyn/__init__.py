@@ -42,7 +42,7 @@ _LAZY_MODULES = frozenset(
         "materials",
         "plotting",
         "shadowing3d",
-        "stepping3d",
+        "medium",
         "study",
         "surface",
         "translation3d",
@@ -68,7 +68,6 @@ __all__ = [
     "materials",
     "resultants",
     "simulate",
-    "stepping3d",
 ]
 
 

@@ -12,14 +12,18 @@ object on the path.
 
 Physics: the rules of the core, to rounding.
 
-* 3D, the 3D-RFT law (:class:`~terradyn.laws.RFT3DLaw`): the rules of the
-  compiled kernel of :func:`terradyn.stepping3d.simulate_3d`: a face of a
+* 3D, the 3D-RFT law (:class:`~terradyn.laws.RFT3DLaw`): one compiled
+  per-element kernel (:func:`_rft3d_pose`), the only one in terradyn: it also
+  serves the steps of :func:`terradyn.simulate` (a motion's steps are a
+  batch of poses; it then records the leading set, the submerged area and,
+  when asked, the stresses).  A face of a
   closed body leads when ``n . v > PARALLEL_TOLERANCE |v|``, an open shell
   meets the medium with the side facing its motion, depth is ``surface_height
-  - z`` of the centroid and only submerged faces carry stress, a cohesive
+  - z`` of the centroid (the depth of :class:`terradyn.surface.FlatSurface`)
+  and only submerged faces carry stress, a cohesive
   offset acts as the extra depth ``cohesion / vertical_scale``, and with
   ``inertia=True`` the dynamic-RFT term ``-lambda rho (n . v)^2 n`` is added
-  (parameters from :func:`terradyn.stepping3d.medium_parameters`).  The law
+  (parameters from :func:`terradyn.medium.medium_parameters`).  The law
   itself is :func:`terradyn.laws.rft3d.rft3d_stress`, called per element.
 * 3D, any other law (a 2D law through the Treers projection,
   :class:`~terradyn.laws.ProjectedLaw`, ...): the same element rules, compiled,
@@ -34,17 +38,8 @@ Physics: the rules of the core, to rounding.
   hot path issues none.
 * NaN in, NaN out: a pose with a non-finite entry gives NaN force and moment.
 
-Rest rule
----------
-Quasi-static RFT gives a stress that depends on the *direction* of motion
-only, not on the speed; an element with ``|v| = 0`` exactly has no direction
-and carries exactly 0 (as the core does).  The force therefore jumps from 0
-to its full value as soon as the body moves at all, and a simulator loop near
-rest chatters between the two.  The optional regularisation ``rest_speed``
-[m/s] (default 0: off) scales the quasi-static stress of an element whose
-speed is below it by ``|v| / rest_speed``, a linear ramp from 0 at rest to
-the full stress at ``rest_speed``.  The inertial term, which already vanishes
-smoothly as ``(n . v)^2``, is not scaled.
+Rest rule: an element with ``|v| = 0`` carries exactly 0; the optional
+``rest_speed`` ramp is documented once, in docs/threed.md ("The rest rule").
 
 Batches: ``evaluate_batch`` takes B poses of one body (or of B bodies of a
 batched body, pose ``k`` moving body ``k``), optionally with one surface
@@ -65,7 +60,8 @@ from terradyn.forces3d import vertical_scale
 from terradyn.jit import compiled
 from terradyn.laws.fourier import first_order_alpha
 from terradyn.laws.rft3d import RFT3DLaw, rft3d_stress
-from terradyn.stepping3d import medium_parameters
+from terradyn.medium import medium_parameters
+from terradyn.surface import as_surface, level_height
 
 __all__ = ["Evaluator"]
 
@@ -94,8 +90,7 @@ def _not_finite(values):
 
 @compiled
 def _leads_3d(dot, speed2, closed):
-    """The 3D leading test of :mod:`terradyn.forces3d` (as in
-    ``stepping3d._rigid_rft3d_steps``): ``n . v > PARALLEL_TOLERANCE |v|`` on
+    """The 3D leading test of :mod:`terradyn.forces3d`: ``n . v > PARALLEL_TOLERANCE |v|`` on
     squares for a closed body, any motion for an open shell; at rest
     (``|v|^2 = 0``, also by underflow) nothing leads."""
     if closed:
@@ -113,16 +108,28 @@ def _facing(nx, ny, nz, dot, closed):
 
 
 @compiled
-def _rft3d_pose(body, m, position, velocity, omega, coefficients, parameters, height):
-    """Force and moment of one pose under 3D-RFT: ``(fx, fy, fz, mx, my, mz)``.
+def _rft3d_pose(
+    body, m, position, velocity, omega, coefficients, parameters, height, record, screened,
+    leading, stresses,
+):  # fmt: skip
+    """Force and moment of one pose under 3D-RFT, and the submerged area:
+    ``(fx, fy, fz, mx, my, mz, area)``.
 
-    The per-element rules of ``stepping3d._rigid_rft3d_steps``, tested
-    cheapest first (submerged, then leading).  ``parameters`` = (surface
-    friction or -1, closed, extra depth [m], lambda rho [kg/m^3], rest speed
-    [m/s], moment point (3) [m]): one array, so that a call unboxes few
-    arguments.  The element loop is written out in this one function: the same
-    loop through helpers returning the element state was 30 % slower
-    (measured)."""
+    The one compiled implementation of the 3D per-element rules (module
+    notes), tested cheapest first (submerged, then leading).  ``parameters`` =
+    (surface friction or -1, closed, extra depth [m], lambda rho [kg/m^3],
+    rest speed [m/s], moment point (3) [m]): one array, so that a call unboxes
+    few arguments.  The element loop is written out in this one function: the
+    same loop through helpers returning the element state was 30 % slower
+    (measured).
+
+    With ``record`` (the steps of :func:`terradyn.simulate`) every element is
+    visited: ``leading`` (n,) receives the leading set, ``stresses`` (n, 3)
+    the stresses of the elements that carry any (it must hold zeros), and a
+    ``screened`` (n,) element (when ``screened`` is not empty) carries
+    nothing.  Without ``record`` these three are empty and unused, and the
+    submerged area returned is 0.
+    """
     friction, closed = parameters[0], parameters[1] != 0.0
     extra_depth, inertia, rest_speed = parameters[2], parameters[3], parameters[4]
     if (
@@ -132,7 +139,7 @@ def _rft3d_pose(body, m, position, velocity, omega, coefficients, parameters, he
         | _not_finite(omega)
         | (height * 0.0 != 0.0)
     ):
-        return np.nan, np.nan, np.nan, np.nan, np.nan, np.nan
+        return np.nan, np.nan, np.nan, np.nan, np.nan, np.nan, np.nan
     m00, m01, m02 = m[0, 0], m[0, 1], m[0, 2]
     m10, m11, m12 = m[1, 0], m[1, 1], m[1, 2]
     m20, m21, m22 = m[2, 0], m[2, 1], m[2, 2]
@@ -143,14 +150,21 @@ def _rft3d_pose(body, m, position, velocity, omega, coefficients, parameters, he
     pz = position[2]
     v0x, v0y, v0z = velocity[0], velocity[1], velocity[2]
     wx, wy, wz = omega[0], omega[1], omega[2]
+    screening = record and screened.shape[0] > 0
+    keep = record and stresses.shape[0] > 0
     fx = fy = fz = 0.0
     mx = my = mz = 0.0
+    submerged_area = 0.0
     for i in range(body.shape[0]):
         cx, cy, cz = body[i, 0], body[i, 1], body[i, 2]
         oz = m20 * cx + m21 * cy + m22 * cz
         depth = height - (oz + pz)
         a = body[i, 6]
-        if not ((depth > 0.0) & (a > 0.0)):
+        submerged = (depth > 0.0) & (a > 0.0)
+        if record:
+            if depth > 0.0:
+                submerged_area += a
+        elif not submerged:
             continue
         ox = m00 * cx + m01 * cy + m02 * cz
         oy = m10 * cx + m11 * cy + m12 * cz
@@ -163,7 +177,12 @@ def _rft3d_pose(body, m, position, velocity, omega, coefficients, parameters, he
         vz = v0z + (wx * oy - wy * ox)
         dot = nx * vx + ny * vy + nz * vz
         speed2 = vx * vx + vy * vy + vz * vz
-        if not _leads_3d(dot, speed2, closed):
+        lead = _leads_3d(dot, speed2, closed)
+        if record:
+            leading[i] = lead
+            if screening and screened[i]:
+                continue
+        if not (lead & submerged):
             continue
         nx, ny, nz, dot = _facing(nx, ny, nz, dot, closed)
         speed = math.sqrt(speed2)
@@ -172,12 +191,14 @@ def _rft3d_pose(body, m, position, velocity, omega, coefficients, parameters, he
             nx, ny, nz, vx * inverse, vy * inverse, vz * inverse, coefficients, friction
         )
         effective = depth + extra_depth
-        if speed < rest_speed:  # the rest ramp (module notes)
+        if speed < rest_speed:  # the rest ramp (docs/threed.md, "The rest rule")
             effective = effective * (speed / rest_speed)
         sx, sy, sz = sx * effective, sy * effective, sz * effective
         if inertia != 0.0:
             push = inertia * dot * dot
             sx, sy, sz = sx - push * nx, sy - push * ny, sz - push * nz
+        if keep:
+            stresses[i, 0], stresses[i, 1], stresses[i, 2] = sx, sy, sz
         ex, ey, ez = sx * a, sy * a, sz * a
         rx, ry, rz = ox - lx, oy - ly, oz - lz
         fx += ex
@@ -186,7 +207,7 @@ def _rft3d_pose(body, m, position, velocity, omega, coefficients, parameters, he
         mx += ry * ez - rz * ey
         my += rz * ex - rx * ez
         mz += rx * ey - ry * ex
-    return fx, fy, fz, mx, my, mz
+    return fx, fy, fz, mx, my, mz, submerged_area
 
 
 @compiled
@@ -194,9 +215,11 @@ def _rft3d_single(
     body, m, position, velocity, omega, coefficients, parameters, height, force, moment
 ):
     """:func:`_rft3d_pose` into ``force`` (3,) and ``moment`` (3,)."""
-    force[0], force[1], force[2], moment[0], moment[1], moment[2] = _rft3d_pose(
-        body, m, position, velocity, omega, coefficients, parameters, height
-    )
+    unused = np.zeros(0, dtype=np.bool_)
+    force[0], force[1], force[2], moment[0], moment[1], moment[2], _ = _rft3d_pose(
+        body, m, position, velocity, omega, coefficients, parameters, height, False, unused,
+        unused, np.zeros((0, 3)),
+    )  # fmt: skip
 
 
 @compiled
@@ -207,23 +230,44 @@ def _rft3d_batch(
     """:func:`_rft3d_pose` for each pose ``k``: body ``k`` of ``bodies`` (or
     the only one), surface height ``heights[k]`` (or the only one)."""
     several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
+    unused, no_stresses = np.zeros(0, dtype=np.bool_), np.zeros((0, 3))
     for k in range(matrices.shape[0]):
         body = bodies[k] if several_bodies else bodies[0]
         height = heights[k] if several_heights else heights[0]
         (forces[k, 0], forces[k, 1], forces[k, 2],
-         moments[k, 0], moments[k, 1], moments[k, 2]) = _rft3d_pose(
+         moments[k, 0], moments[k, 1], moments[k, 2], _) = _rft3d_pose(
             body, matrices[k], positions[k], velocities[k], omegas[k], coefficients, parameters,
-            height,
+            height, False, unused, unused, no_stresses,
+        )  # fmt: skip
+
+
+@compiled
+def _rft3d_steps(
+    body, matrices, positions, velocities, omegas, coefficients, parameters, height, screened,
+    forces, moments, area, leading, stresses,
+):  # fmt: skip
+    """:func:`_rft3d_pose` with ``record`` for each step ``k`` of one body:
+    forces, moments, submerged ``area`` (k,), ``leading`` (k, n), and
+    ``stresses`` (k, n, 3) when it is not empty (zeros in); ``screened``
+    (k, n) or empty."""
+    screening, keep = screened.shape[0] > 0, stresses.shape[0] > 0
+    unused, no_stresses = np.zeros(0, dtype=np.bool_), np.zeros((0, 3))
+    for k in range(matrices.shape[0]):
+        (forces[k, 0], forces[k, 1], forces[k, 2],
+         moments[k, 0], moments[k, 1], moments[k, 2], area[k]) = _rft3d_pose(
+            body, matrices[k], positions[k], velocities[k], omegas[k], coefficients, parameters,
+            height, True, screened[k] if screening else unused, leading[k],
+            stresses[k] if keep else no_stresses,
         )  # fmt: skip
 
 
 @compiled
 def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, heights, out):
     """Element states of every pose for the NumPy law path, into ``out``
-    (B, n, 13): offset from the moment point (3), facing normal (3),
-    velocity (3), ``n . v``, ``|v|``, depth and 1.0 where the element carries
-    stress (0.0 elsewhere), by the rules of :func:`_rft3d_pose`; a pose with a
-    non-finite entry is all NaN."""
+    (B, n, 14): offset from the moment point (3), facing normal (3),
+    velocity (3), ``n . v``, ``|v|``, depth, 1.0 where the element carries
+    stress (0.0 elsewhere) and 1.0 where it leads, by the rules of
+    :func:`_rft3d_pose`; a pose with a non-finite entry is all NaN."""
     several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
     for k in range(matrices.shape[0]):
         body = bodies[k] if several_bodies else bodies[0]
@@ -256,7 +300,8 @@ def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, h
             dot = nx * vx + ny * vy + nz * vz
             speed2 = vx * vx + vy * vy + vz * vz
             depth = height - (oz + p[2])
-            active = _leads_3d(dot, speed2, closed) & (depth > 0.0) & (body[i, 6] > 0.0)
+            lead = _leads_3d(dot, speed2, closed)
+            active = lead & (depth > 0.0) & (body[i, 6] > 0.0)
             nx, ny, nz, dot = _facing(nx, ny, nz, dot, closed)
             row = out[k, i]
             row[0], row[1], row[2] = ox - lx, oy - ly, oz - lz
@@ -264,6 +309,7 @@ def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, h
             row[6], row[7], row[8] = vx, vy, vz
             row[9], row[10], row[11] = dot, math.sqrt(speed2), depth
             row[12] = 1.0 if active else 0.0
+            row[13] = 1.0 if lead else 0.0
 
 
 @compiled
@@ -306,7 +352,7 @@ def _fourier2d_pose(body, angle, position, velocity, omega, table, parameters, h
         weight = depth + offset
         if rest_speed > 0.0:
             speed = math.sqrt(vx * vx + vz * vz)
-            if speed < rest_speed:  # the rest ramp (module notes)
+            if speed < rest_speed:  # the rest ramp (docs/threed.md, "The rest rule")
                 weight = weight * (speed / rest_speed)
         ex = ((-alpha_x * sign) * weight) * a
         ez = (alpha_z * weight) * a
@@ -474,12 +520,14 @@ class Evaluator:
         the closedness ``closed`` are read; the
         arrays are copied once, so later changes to them are not seen.
     material : Material or stress law
-        3D: anything :func:`terradyn.stepping3d.medium_parameters` accepts
+        3D: anything :func:`terradyn.medium.medium_parameters` accepts
         (a 3D law, a 2D law through the Treers projection, or a Material,
         which also supplies cohesion, density and inertia coefficient).
         2D: a Material or law with ``alpha``.
-    surface_height : float
-        Height of the free surface [m] (default for every pose).
+    surface : FlatSurface or float, optional
+        The free surface (:mod:`terradyn.surface`): a level surface or its
+        height [m] (default the plane ``z = 0``); the kernels need its
+        height, the default for every pose.
     inertia : bool
         3D only: add the dynamic-RFT inertial stress (needs the material's
         density and inertia coefficient).
@@ -488,16 +536,17 @@ class Evaluator:
         frame's origin); it moves with the body.
     rest_speed : float
         Speed [m/s] below which an element's quasi-static stress is ramped
-        down linearly to 0 at rest (module notes, "Rest rule"); 0 (default)
-        turns the ramp off.
+        down linearly to 0 at rest (docs/threed.md, "The rest rule"); 0
+        (default) turns the ramp off.
 
     Raises
     ------
     TypeError
         ``body`` without element arrays, ``material`` that is no stress law.
     ValueError
-        Inconsistent body arrays, a non-finite option, ``inertia`` without
-        the material's density or inertia coefficient or in 2D.
+        Inconsistent body arrays, a non-finite option, a surface that is
+        not level, ``inertia`` without the material's density or inertia
+        coefficient or in 2D.
 
     Attributes
     ----------
@@ -511,7 +560,11 @@ class Evaluator:
     compiled : bool
         True when the fused compiled kernel is used (3D-RFT, first-order
         Fourier laws); False for the NumPy law path (slower, same rules).
-    surface_height, rest_speed, moment_point, inertia
+    surface : FlatSurface
+        The free surface.
+    surface_height : float
+        Its height [m].
+    rest_speed, moment_point, inertia
         The options, as given.
 
     Notes
@@ -533,15 +586,15 @@ class Evaluator:
     """
 
     def __init__(
-        self, body, material, *, surface_height=0.0, inertia=False, moment_point=None,
-        rest_speed=0.0,
+        self, body, material, *, surface=None, inertia=False, moment_point=None, rest_speed=0.0,
     ):  # fmt: skip
         tables, dimension, closed = _body_tables(body)
         self._tables = tables
         self._table = tables[0]  # the single body's (n, columns) table
         self.dimension = dimension
         self.closed = closed
-        self.surface_height = _finite_number(surface_height, "surface_height", "[m]")
+        self.surface = as_surface(surface)
+        self.surface_height = level_height(self.surface)
         self.rest_speed = _finite_number(rest_speed, "rest_speed", "[m/s]", minimum=0.0)
         self._heights = np.array([self.surface_height])
         if moment_point is None:
@@ -826,17 +879,26 @@ class Evaluator:
 
     # -- laws without a compiled table -------------------------------------------------
 
-    def _numpy_3d(self, matrices, positions, velocities, omegas, heights):
+    def _numpy_3d(self, matrices, positions, velocities, omegas, heights, records=None):
         """Compiled element states, then the law's ``stress_per_depth`` on the
-        leading submerged subset (as ``stepping3d._Screen``)."""
+        leading submerged subset.  With ``records`` (a dict, for
+        :meth:`_steps`; one body) it also receives ``area`` (B,), ``leading``
+        (B, n) and, when it holds ``stresses`` (B, n, 3) zeros, the stresses;
+        a ``screened`` (B, n) entry removes those elements."""
         size, n = matrices.shape[0], self.count
-        states = np.empty((size, n, 13))
+        states = np.empty((size, n, 14))
         _states_3d(
             self._tables, matrices, positions, velocities, omegas, self.moment_point,
             self.closed, heights, states,
         )  # fmt: skip
-        flat = states.reshape(-1, 13)
-        active = np.flatnonzero(flat[:, 12] != 0.0)  # NaN rows (non-finite poses) included
+        carries = states[..., 12] != 0.0  # NaN rows (non-finite poses) included
+        if records is not None:
+            records["leading"] = states[..., 13] == 1.0
+            records["area"] = np.sum(self._tables[0, :, 6] * (states[..., 11] > 0.0), axis=-1)
+            if records.get("screened") is not None:
+                carries &= ~records["screened"]
+        flat = states.reshape(-1, 14)
+        active = np.flatnonzero(carries.reshape(-1))
         rows = flat[active]
         normals, velocity, speed = rows[:, 3:6], rows[:, 6:9], rows[:, 10]
         if hasattr(self.law, "stress_components"):
@@ -851,6 +913,8 @@ class Evaluator:
         stresses = per_depth * effective[:, None]
         if self._inertial:
             stresses = stresses - (self._inertial * rows[:, 9] ** 2)[:, None] * normals
+        if records is not None and records.get("stresses") is not None:
+            records["stresses"].reshape(-1, 3)[active] = stresses
         areas = self._tables[:, :, 6].reshape(-1)
         if self._tables.shape[0] == 1:
             areas = np.broadcast_to(areas, (size, n)).reshape(-1)
@@ -862,6 +926,34 @@ class Evaluator:
         np.add.at(force, step, forces)
         np.add.at(moment, step, moments)
         return force, moment
+
+    def _steps(self, matrices, positions, velocities, omegas, *, screened=None,
+               return_stresses=False):  # fmt: skip
+        """The steps of a 3D motion of the single body (for
+        :func:`terradyn.simulate`; inputs trusted: C-contiguous float64 of
+        shapes (k, 3, 3), (k, 3), (k, 3), (k, 3)).
+
+        Returns ``(force (k, 3), moment (k, 3), area (k,), leading (k, n),
+        stresses (k, n, 3) or None)``; ``screened`` (k, n) elements carry
+        nothing.  The same kernels and rules as :meth:`evaluate_batch`.
+        """
+        k, n = matrices.shape[0], self.count
+        force, moment = np.empty((k, 3)), np.empty((k, 3))
+        stresses = np.zeros((k, n, 3)) if return_stresses else None
+        if self.compiled:
+            area, leading = np.empty(k), np.zeros((k, n), dtype=bool)
+            _rft3d_steps(
+                self._table, matrices, positions, velocities, omegas, self._coefficients,
+                self._parameters, self.surface_height,
+                np.zeros((0, 0), dtype=bool) if screened is None else screened,
+                force, moment, area, leading, np.zeros((0, 0, 3)) if stresses is None else stresses,
+            )  # fmt: skip
+            return force, moment, area, leading, stresses
+        records = {"screened": screened, "stresses": stresses}
+        force[:], moment[:] = self._numpy_3d(
+            matrices, positions, velocities, omegas, self._heights, records
+        )
+        return force, moment, records["area"], records["leading"], stresses
 
     def _numpy_2d(self, angles, positions, velocities, omegas, heights):
         """Compiled element states, then :func:`terradyn.forces.element_stresses`

@@ -19,7 +19,7 @@ Rules (the 3D form of :mod:`terradyn.conventions`):
   rho`` [kg/m^3]) is non-zero.
 
 The functions trust their inputs (documented shapes, unit normals); the
-friendly layer (:mod:`terradyn.stepping3d`) validates.  NaN in gives NaN out.
+friendly layer (:func:`terradyn.simulate`) validates.  NaN in gives NaN out.
 """
 
 from __future__ import annotations

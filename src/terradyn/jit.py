@@ -9,7 +9,7 @@ one pass.  Each compiled function is the only implementation of what it
 computes (the trig-free element frame of :mod:`terradyn.conventions`, the
 Fourier sum of :mod:`terradyn.laws.fourier`, the 3D-RFT law in the fixed
 frame, and the fused stress loops of :mod:`terradyn.forces` and
-:mod:`terradyn.stepping3d`); the angle-based definitions they are tested
+:mod:`terradyn.evaluator`); the angle-based definitions they are tested
 against (``conventions.intrusion_angles``, ``laws.fourier.design_matrix``,
 ``laws.rft3d.basis`` and ``local_alpha``) stay in NumPy.
 
@@ -71,7 +71,6 @@ KERNEL_SOURCES = (
     "forces.py",
     "laws/fourier.py",
     "laws/rft3d.py",
-    "stepping3d.py",
     "binning.py",
     "shadowing3d.py",
     "evaluator.py",

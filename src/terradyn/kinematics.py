@@ -24,11 +24,14 @@ __all__ = [
     "direction_from_intrusion_angle",
     "point_velocities",
     "translation",
+    "translation_direction",
     "unit_direction",
 ]
 
 #: largest accepted deviation of an orientation matrix from orthonormal [-]
 ORTHONORMAL_TOLERANCE = 1e-6
+
+_IDENTITY = np.eye(3)
 
 
 def direction_from_intrusion_angle(intrusion_angle):
@@ -80,10 +83,12 @@ def unit_direction(direction):
 
 
 def _steps_array(value, name, shape):
-    try:
-        array = np.broadcast_to(np.asarray(value, dtype=float), shape).copy()
-    except ValueError:
-        raise ValueError(f"{name}: expected shape {shape}, got {np.shape(value)}") from None
+    array = np.array(value, dtype=float)  # a copy: the caller's array is never kept
+    if array.shape != shape:
+        try:
+            array = np.broadcast_to(array, shape).copy()
+        except ValueError:
+            raise ValueError(f"{name}: expected shape {shape}, got {np.shape(value)}") from None
     k = shape[0]
     if not np.isfinite(array).all():
         bad = np.flatnonzero(~np.isfinite(array).reshape(k, -1).all(axis=1))[:10]
@@ -111,8 +116,9 @@ def _matrices(orientations, k):
     if matrices.ndim == 3 and len(matrices) not in (1, k):
         raise ValueError(f"orientations: expected {k} rotations, got {len(matrices)}")
     matrices = _steps_array(matrices.reshape(-1, 3, 3), "orientations", (k, 3, 3))
-    error = np.abs(np.einsum("kji,kjl->kil", matrices, matrices) - np.eye(3)).max(axis=(1, 2))
-    bad = np.flatnonzero(error > ORTHONORMAL_TOLERANCE)
+    # R^T R - I by one batched product (cheaper than einsum for a one-step Motion)
+    gram = np.matmul(matrices.transpose(0, 2, 1), matrices) - _IDENTITY
+    bad = np.flatnonzero(np.abs(gram).reshape(k, 9).max(axis=1) > ORTHONORMAL_TOLERANCE)
     if bad.size:
         raise ValueError(
             f"orientations: expected rotation matrices (orthonormal), not at steps "
@@ -274,6 +280,42 @@ def translation(
             raise ValueError("angle: a 3D motion takes orientation= (a (3, 3) matrix)")
         fixed, spin = (np.eye(3) if orientation is None else orientation), np.zeros(3)
     return Motion(positions, fixed, unit * speed, spin, times=distances / speed)
+
+
+def translation_direction(motion):
+    """The common unit direction of motion of a pure translation, or None.
+
+    A motion is a pure translation when its orientation is the same at every
+    step, it does not turn (zero angular velocity) and every step's velocity
+    is a positive multiple of one direction (to within 1e-14 per unit
+    component); the positions may be anything (quasi-static RFT depends on
+    the pose and the direction of motion only).
+
+    Parameters
+    ----------
+    motion : Motion
+
+    Returns
+    -------
+    numpy.ndarray, shape (d,), or None
+
+    Examples
+    --------
+    >>> translation_direction(translation(direction=[3, 0, -4], distances=[0.0, 0.1])).tolist()
+    [0.6, 0.0, -0.8]
+    """
+    orientations, spins = motion.orientations, motion.angular_velocities
+    if np.any(spins != 0.0) or np.any(orientations != orientations[:1]):
+        return None
+    velocities = motion.velocities
+    speeds = np.sqrt(np.sum(velocities * velocities, axis=1))
+    if not np.all(speeds > 0.0):
+        return None  # a step at rest carries nothing: it must step
+    units = velocities / speeds[:, None]
+    direction = units[0]
+    if np.abs(units - direction).max() > 1e-14:
+        return None
+    return direction
 
 
 def point_velocities(velocity, angular_velocity, offsets):

@@ -1,74 +1,265 @@
-"""A 2D body along any rigid motion -> force and moment history, step by
-step, vectorised over steps and elements.  Pure translation has the faster
-:func:`terradyn.translation.force_vs_depth`."""
+"""A 2D or 3D body along any rigid motion -> force and moment history.
+
+:func:`simulate` is the one entry point for both dimensions (``body.dimension``
+and ``motion.dimension``).  A pure translation (the same orientation at every
+step, no spin, every step's velocity along one direction:
+:func:`terradyn.kinematics.translation_direction`) takes the exact binned
+translation path (law once per element, one binning pass over the steps'
+depths); any other motion is evaluated step by step, vectorised over steps
+and elements: in 2D with NumPy and the 2D core (shadowing included), in 3D by
+the evaluator's compiled kernel (:mod:`terradyn._stepping3d`).  The two paths
+agree to rounding (tests/test_stepping_unified.py).
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
+from terradyn import _stepping3d
 from terradyn.forces import element_stresses, resultants, stress_per_depth
+from terradyn.geometry.elements import Elements
 from terradyn.history import ForceHistory
-from terradyn.kinematics import Motion, point_velocities
+from terradyn.kinematics import Motion, point_velocities, translation_direction
 from terradyn.shadowing import screened
-from terradyn.translation import _check_body, _check_law
+from terradyn.surface import as_surface, level_height
+from terradyn.translation import translation_forces
+from terradyn.translation3d import translation_forces_3d
 
 __all__ = ["simulate"]
 
 
-def simulate(body, law, motion, *, shadowing=True, surface_height=0.0, return_stresses=False):
-    """Forces on a body along any rigid 2D motion.
+def _translation_path(body, material, direction, depths, *, shadowing, inertia, speed,
+                      moment_point, return_stresses):  # fmt: skip
+    """The binned translation path of either dimension: the one call to change
+    when the translation functions are unified."""
+    if body.dimension == 2:
+        return translation_forces(
+            body, material, direction, depths, shadowing=shadowing,
+            moment_point=moment_point, return_stresses=return_stresses,
+        )  # fmt: skip
+    return translation_forces_3d(
+        body, material, direction, depths, moment_point=moment_point, inertia=inertia,
+        speed=speed,
+    )  # fmt: skip
+
+
+def _rotations(motion):
+    """(k, d, d) rotation matrices of the motion's orientations."""
+    if motion.dimension == 3:
+        return motion.orientations
+    c, s = np.cos(motion.angles), np.sin(motion.angles)
+    return np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
+
+
+def _lowest_points(body, rotations, positions):
+    """The body's lowest point at each step (k, d) [m]: its lowest corner of
+    the non-padding elements (the lowest centre when it carries no corners),
+    in chunks of steps so that memory stays bounded."""
+    valid = body.areas > 0
+    source = body.centres[:, None, :] if body.corners is None else body.corners
+    points = source.reshape(-1, body.dimension) if valid.all() else source[valid].reshape(
+        -1, body.dimension
+    )
+    k = len(rotations)
+    if len(points) == 0:  # padding only: nothing is ever in the medium
+        lowest = np.zeros((k, body.dimension))
+        lowest[:, -1] = np.inf
+        return lowest
+    rows = max(1, (1 << 16) // len(points))
+    lowest = np.empty((k, body.dimension))
+    for first in range(0, k, rows):
+        part = slice(first, first + rows)
+        index = np.argmin(rotations[part, -1, :] @ points.T, axis=1)
+        lowest[part] = np.einsum("kij,kj->ki", rotations[part], points[index])
+    return lowest + positions
+
+
+def _check(body, material, motion, moment_point):
+    if not isinstance(body, Elements):
+        raise TypeError(f"body: expected terradyn.geometry.Elements, got {type(body).__name__}")
+    if body.batch_shape != ():
+        raise ValueError(f"body: expected a single body, got a batch of shape {body.batch_shape}")
+    if not isinstance(motion, Motion):
+        raise TypeError(f"motion: expected terradyn.kinematics.Motion, got {type(motion).__name__}")
+    if motion.dimension != body.dimension:
+        raise ValueError(
+            f"motion: expected a {body.dimension}D motion for a {body.dimension}D body, "
+            f"got a {motion.dimension}D motion"
+        )
+    if body.dimension == 2 and not hasattr(material, "alpha"):
+        raise TypeError(
+            f"material: expected a Material or 2D stress law with .alpha(), "
+            f"got {type(material).__name__}"
+        )
+    d = body.dimension
+    if moment_point is None:
+        return np.zeros(d)
+    point = np.asarray(moment_point, dtype=float)
+    if point.shape != (d,) or not np.isfinite(point).all():
+        raise ValueError(
+            f"moment_point: expected {d} finite numbers [m] (body frame), got {moment_point!r}"
+        )
+    return point
+
+
+def simulate(
+    body,
+    material,
+    motion,
+    *,
+    shadowing=None,
+    surface=None,
+    inertia=False,
+    moment_point=None,
+    return_stresses=False,
+):
+    """Forces on a 2D or 3D body along any rigid motion.
 
     Parameters
     ----------
     body : Elements
-        A single body in its own frame.
-    law : Material or stress law
+        A single body in its own frame, 2D (x, z) or 3D.
+    material : Material or stress law
+        2D: a Material or law with ``alpha``.  3D: a Material, a 3D law or a
+        2D law (through the Treers et al. 2021 projection,
+        :func:`terradyn.laws.as_law3d`); a Material also supplies its
+        cohesive offset, density and inertia coefficient.
     motion : Motion
-        Frame positions, angles and (angular) velocities per step.
-    shadowing : bool
-    surface_height : float
-        Height of the free surface [m].
+        Frame positions, orientations and (angular) velocities per step, of
+        the body's dimension.
+    shadowing : bool or None
+        Screen leading elements with another part of the body in front
+        (:mod:`terradyn.shadowing`, :mod:`terradyn.shadowing3d`).  None
+        (default): on in 2D, off in 3D, where the quasi-static leading set is
+        used: the exact 3D test costs ``O(n m)`` per step of a general motion
+        (12.8 ms per step on a 1,920-face sphere against ~0.05 ms for its
+        forces, measured), see :mod:`terradyn._stepping3d`.  True in 3D
+        needs triangle (or quad) corners and steps every motion, the
+        translations included (the binned path does not screen in 3D).
+    surface : FlatSurface or float, optional
+        The free surface (:mod:`terradyn.surface`) or its height [m]
+        (default the plane ``z = 0``); every depth is its ``depth`` of a
+        point.  The kernels take a level surface.
+    inertia : bool
+        3D only: add the dynamic-RFT inertial stress ``-lambda rho (n .
+        v)^2 n`` (needs the material's density and inertia coefficient).
+    moment_point : array_like, shape (d,), optional
+        Body-frame point the moment is taken about [m] (default the frame
+        origin); it moves with the body.
     return_stresses : bool
+        Keep per-element stresses, shape (k, n, d) [Pa] (in 3D this steps a
+        translation too).
 
     Returns
     -------
     ForceHistory
-        ``depth`` is the depth of the lowest point; ``moment`` is about the
-        frame origin at each step; ``leading`` and ``screened`` are (k, n).
+        ``depth`` (k,) of the lowest point (its lowest corner, or lowest
+        centroid without corners) [m]; ``force`` (k, d) [N]; ``moment``
+        (k,) in 2D (counter-clockwise), (k, 3) in 3D, about the moving
+        ``moment_point`` [N m]; ``area`` (k,) submerged [m^2]; ``leading``
+        and ``screened`` (k, n); ``stresses`` or None.
+
+    Raises
+    ------
+    TypeError
+        A body that is no Elements, a motion that is no Motion, a 2D
+        material without ``alpha``.
+    ValueError
+        A batch of bodies, a motion of another dimension, ``inertia`` in 2D,
+        a bad ``moment_point``, a surface that is not level, 3D shadowing on
+        a body without triangle corners, ``inertia`` without the material's
+        density or inertia coefficient (each message names the argument).
+
+    Warns
+    -----
+    InertiaWarning
+        3D quasi-static run at a Froude number above
+        :data:`terradyn.medium.INERTIAL_FROUDE`.
+
+    Notes
+    -----
+    At rest (``|v| = 0``) an element carries exactly 0 (docs/threed.md, "The
+    rest rule"); the evaluator's optional ``rest_speed`` ramp is not used here.
+
+    Examples
+    --------
+    >>> import numpy as np, terradyn as td
+    >>> from terradyn.laws import RFT3DLaw
+    >>> pad = td.geometry.disk(diameter=0.1, n_around=32)
+    >>> motion = td.kinematics.translation(direction=[0, 0, -1], distances=[0.05], speed=0.01)
+    >>> h = td.simulate(pad, RFT3DLaw(1e6), motion)
+    >>> area = 16 * np.sin(2 * np.pi / 32) * 0.05**2         # bottom polygon [m^2]
+    >>> round(float(h.force[0, 2] / (0.875760758e6 * area * 0.05)), 9)
+    1.0
     """
-    _check_body(body)
-    _check_law(law)
-    if not isinstance(motion, Motion):
-        raise TypeError(f"motion: expected terradyn.kinematics.Motion, got {type(motion).__name__}")
-    if body.batch_shape != ():
-        raise ValueError(f"body: expected a single body, got a batch of shape {body.batch_shape}")
-    c, s = np.cos(motion.angles), np.sin(motion.angles)
-    rotation = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)  # (k, 2, 2)
+    point = _check(body, material, motion, moment_point)
+    surface = as_surface(surface)
+    level_height(surface)  # the kernels take a level surface (checked up front)
+    d = body.dimension
+    if d == 2 and inertia:
+        raise ValueError("inertia: the 2D core has no inertial term; use inertia=False")
+    shadowing = (d == 2) if shadowing is None else bool(shadowing)
+    if d == 3 and not inertia:
+        _stepping3d.warn_if_inertial(body, material, motion)
+    rotations = _rotations(motion)
+    lowest = _lowest_points(body, rotations, motion.positions)
+    depth = surface.depth(lowest)
+    direction = translation_direction(motion)
+    speeds = np.sqrt(np.sum(motion.velocities**2, axis=-1))
+    binned = direction is not None and (
+        d == 2 or (not shadowing and not return_stresses and (not inertia or np.ptp(speeds) == 0))
+    )
+    k, n = motion.steps, body.count
+    if binned:
+        rotation = rotations[0]
+        turned = (
+            body.transformed(angle=float(motion.angles[0])) if d == 2
+            else body.transformed(rotation=rotation)
+        )  # fmt: skip
+        history = _translation_path(
+            turned, material, direction, depth, shadowing=shadowing, inertia=bool(inertia),
+            speed=float(speeds[0]), moment_point=rotation @ point,
+            return_stresses=return_stresses,
+        )  # fmt: skip
+        screened_set = getattr(history, "screened", None)
+        if screened_set is None:
+            screened_set = np.zeros(n, dtype=bool)
+        return ForceHistory(
+            depth, history.force, history.moment, history.area,
+            np.broadcast_to(history.leading, (k, n)), np.broadcast_to(screened_set, (k, n)),
+            history.stresses if return_stresses else None,
+        )  # fmt: skip
+    if d == 3:
+        force, moment, area, leading, shaded, stresses = _stepping3d.simulate_steps_3d(
+            body, material, motion, surface=surface, shadowing=shadowing, inertia=bool(inertia),
+            moment_point=point, return_stresses=return_stresses, direction=direction,
+        )  # fmt: skip
+        return ForceHistory(depth, force, moment, area, leading, shaded, stresses)
+    return _steps_2d(body, material, motion, rotations, depth, surface=surface,
+                     shadowing=shadowing, point=point, return_stresses=return_stresses)  # fmt: skip
+
+
+def _steps_2d(body, material, motion, rotation, depth, *, surface, shadowing, point,
+              return_stresses):  # fmt: skip
+    """A 2D motion step by step: NumPy over (steps, elements) and the 2D core."""
     offsets = np.einsum("kij,nj->kni", rotation, body.centres)  # (k, n, 2)
     normals = np.einsum("kij,nj->kni", rotation, body.normals)
     centres = offsets + motion.positions[:, None, :]
     velocities = point_velocities(motion.velocities, motion.angular_velocities, offsets)
-    depths = surface_height - centres[..., 1]
+    depths = surface.depth(centres)
     lengths = np.broadcast_to(body.lengths, depths.shape)
-    leading = stress_per_depth(normals, velocities, law, closed=body.closed)[1]
+    leading = stress_per_depth(normals, velocities, material, closed=body.closed)[1]
     shaded = (
         screened(centres, normals, lengths, velocities) & leading
         if shadowing
         else np.zeros_like(leading)
     )
     stresses, _ = element_stresses(
-        normals, velocities, depths, law, closed=body.closed, active=~shaded
+        normals, velocities, depths, material, closed=body.closed, active=~shaded
     )
-    force, moment = resultants(stresses, body.areas, offsets)
-    half = body.lengths[:, None] / 2 * np.abs(normals[..., ::-1])  # |tangent| components
-    lowest = np.min(np.where(body.lengths > 0, centres[..., 1] - half[..., 1], np.inf), axis=-1)
+    lever = np.einsum("kij,j->ki", rotation, point)  # the moving moment point
+    force, moment = resultants(stresses, body.areas, offsets, lever)
     area = np.sum(body.areas * (depths > 0), axis=-1)
     return ForceHistory(
-        surface_height - lowest,
-        force,
-        moment,
-        area,
-        leading,
-        shaded,
-        stresses if return_stresses else None,
+        depth, force, moment, area, leading, shaded, stresses if return_stresses else None
     )

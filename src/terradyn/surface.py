@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["FlatSurface", "as_surface"]
+__all__ = ["FlatSurface", "as_surface", "level_height"]
 
 
 @dataclass(frozen=True)
@@ -84,8 +84,38 @@ def as_surface(surface):
     if hasattr(surface, "depth") and hasattr(surface, "height_at"):
         return surface
     if isinstance(surface, int | float | np.floating | np.integer):
+        if not np.isfinite(surface):
+            raise ValueError(f"surface: expected a finite height [m], got {surface!r}")
         return FlatSurface(float(surface))
     raise TypeError(
         f"surface: expected a surface value (e.g. terradyn.surface.FlatSurface) or a height [m], "
         f"got {type(surface).__name__}"
     )
+
+
+def level_height(surface):
+    """Height [m] of a level surface, the one number the compiled kernels need.
+
+    Parameters
+    ----------
+    surface : FlatSurface, float or None
+        Anything :func:`as_surface` accepts.
+
+    Raises
+    ------
+    ValueError
+        For a surface that is not level (the kernels take depths below one
+        height; slopes and heightfields need per-element depths).
+
+    Examples
+    --------
+    >>> level_height(0.02), level_height(None), level_height(FlatSurface(height=-0.1))
+    (0.02, 0.0, -0.1)
+    """
+    surface = as_surface(surface)
+    if not isinstance(surface, FlatSurface):
+        raise ValueError(
+            f"surface: the force kernels take a level surface (terradyn.surface.FlatSurface) "
+            f"or a height [m], got {type(surface).__name__}"
+        )
+    return surface.height

@@ -25,7 +25,7 @@ lowest corner when the body carries its corners (else its lowest face
 centroid), so that at depth 0 the body just touches the surface.  A face is
 submerged when its centroid is below the surface: ``depth > h``, with ``h``
 the height of its centroid above the lowest point.  This equals
-:func:`terradyn.stepping3d.simulate_3d` of
+:func:`terradyn.simulate` (stepped) of
 :func:`terradyn.kinematics.translation` started with the lowest point
 on the surface, to rounding (``tests/test_binning.py``).
 
@@ -41,7 +41,8 @@ from terradyn.binning import binned_sums
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.forces3d import vertical_scale
 from terradyn.geometry.elements import Elements
-from terradyn.stepping3d import ForceHistory3D, _warn_froude, medium_parameters
+from terradyn.history import ForceHistory
+from terradyn.medium import medium_parameters, warn_froude
 
 __all__ = ["force_vs_depth_3d", "translation_forces_3d"]
 
@@ -69,7 +70,7 @@ def translation_forces_3d(
         A 3D body (``dimension == 3``).
         Batch shape ``(...)``, ``n`` faces per body (zero area: padding).
     law : Material, 3D law or 2D law
-        Through :func:`terradyn.stepping3d.medium_parameters`: a 2D law is
+        Through :func:`terradyn.medium.medium_parameters`: a 2D law is
         projected (Treers et al. 2021), a Material adds its cohesion [Pa]
         (and its density and inertia coefficient when ``inertia``).
     direction : numpy.ndarray, shape (3,)
@@ -120,7 +121,10 @@ def translation_forces_3d(
     if inertial:
         force = force + steps[..., 1:4]
         moment = moment + steps[..., 4:7]
-    return ForceHistory3D(np.broadcast_to(depths, area.shape), force, moment, area, leading, None)
+    return ForceHistory(
+        np.broadcast_to(depths, area.shape), force, moment, area, leading,
+        np.zeros_like(leading), None,
+    )  # fmt: skip
 
 
 def _describe(body):
@@ -171,9 +175,9 @@ def force_vs_depth_3d(
     speed : float, optional
         Speed of the translation [m/s].  Needed with ``inertia``; without
         it, a speed whose Froude number ``v^2 / (g L)`` exceeds
-        :data:`terradyn.stepping3d.INERTIAL_FROUDE` issues an
-        :class:`~terradyn.stepping3d.InertiaWarning`, as in
-        :func:`~terradyn.stepping3d.simulate_3d`.
+        :data:`terradyn.medium.INERTIAL_FROUDE` issues an
+        :class:`~terradyn.medium.InertiaWarning`, as in
+        :func:`~terradyn.simulate`.
 
     Returns
     -------
@@ -231,7 +235,7 @@ def force_vs_depth_3d(
         )
     if not inertia and speed is not None:
         gravity = medium_parameters(material, inertia=False)[3]
-        _warn_froude(speed, gravity, float(body.size()))
+        warn_froude(speed, gravity, float(body.size()))
     return translation_forces_3d(
         body, material, direction / norm, depths,
         moment_point=moment_point, inertia=bool(inertia), speed=speed,

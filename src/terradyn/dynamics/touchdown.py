@@ -6,7 +6,8 @@ The leg carries its share ``m`` of the lander's mass on a rigid footpad (any
 3D :class:`~terradyn.geometry.Elements`) that keeps its orientation.  At
 ``t = 0`` the pad's lowest point touches the free surface and the leg moves
 at ``velocity``.  Newton's law ``m a = F(x, v) - m g z`` with the RFT force
-``F`` of :func:`terradyn.forces3d.element_stresses_3d` (quasi-static, plus
+``F`` of the core's element rules, evaluated by one
+:class:`terradyn.evaluator.Evaluator` built per touchdown (quasi-static, plus
 the dynamic-RFT inertial term when asked) is integrated with
 :func:`scipy.integrate.solve_ivp` (DOP853).  The run ends when the leg stops
 sinking: the event ``v_z = -STOP_TOLERANCE |v|`` (crossing upward), which is
@@ -34,7 +35,7 @@ Gravity
 The material is carried to the touchdown gravity with
 :func:`terradyn.gravity.at_gravity` (frictional part times ``g /
 g_measured``, cohesion unchanged).  A quasi-static run at a Froude number
-``|v0|^2 / (g L)`` above 1.5 warns (:class:`~terradyn.stepping3d.InertiaWarning`).
+``|v0|^2 / (g L)`` above 1.5 warns (:class:`~terradyn.medium.InertiaWarning`).
 """
 
 from __future__ import annotations
@@ -46,11 +47,12 @@ from scipy.integrate import solve_ivp
 
 from terradyn.checks import positive
 from terradyn.conventions import PARALLEL_TOLERANCE
-from terradyn.forces3d import element_stresses_3d
+from terradyn.evaluator import Evaluator
 from terradyn.geometry.elements import Elements
 from terradyn.gravity import at_gravity, surface_gravity
 from terradyn.material import Material
-from terradyn.stepping3d import _warn_froude, froude_number, medium_parameters
+from terradyn.medium import froude_number, medium_parameters, warn_froude
+from terradyn.surface import as_surface
 
 __all__ = ["LanderLeg", "Touchdown", "touchdown"]
 
@@ -174,7 +176,9 @@ class Touchdown:
 
 
 class _Ground:
-    """RFT force on the pad, for one state or many (vectorised).
+    """RFT force on the pad, for one state or many: one
+    :class:`~terradyn.evaluator.Evaluator` built per touchdown (the pad keeps
+    its orientation and does not spin).
 
     Horizontal velocity components below ``noise_floor`` [m/s] are rounding
     noise (a pad pushed straight down picks up ~1e-18 m/s sideways from
@@ -183,10 +187,10 @@ class _Ground:
     is kept: it changes sign at the stop event.
     """
 
-    def __init__(self, pad, law, *, surface_height, cohesion, inertia, noise_floor):
-        self.pad, self.law = pad, law
-        self.surface_height, self.cohesion, self.inertia = surface_height, cohesion, inertia
+    def __init__(self, pad, medium, *, surface, inertia, noise_floor):
+        self.evaluator = Evaluator(pad, medium, surface=surface, inertia=inertia)
         self.noise_floor = noise_floor
+        self._identity, self._still = np.eye(3), np.zeros(3)
 
     def clean(self, velocities):
         velocities = np.array(np.atleast_2d(velocities), dtype=float)
@@ -205,15 +209,21 @@ class _Ground:
         velocities = np.where(moving[:, None], velocities, previous * self.noise_floor)
         return self.forces(positions, velocities)
 
+    def force(self, position, velocity):
+        """The force at one state (3,) [N]: the integrator's right-hand side."""
+        velocity = np.array(velocity, dtype=float)
+        horizontal = velocity[:2]
+        velocity[:2] = np.where(np.abs(horizontal) > self.noise_floor, horizontal, 0.0)
+        return self.evaluator.evaluate(position, self._identity, velocity, self._still)[0]
+
     def forces(self, positions, velocities):
         positions = np.atleast_2d(positions)
+        count = len(positions)
         velocities = np.broadcast_to(self.clean(velocities), positions.shape)
-        centres = self.pad.centres + positions[:, None, :]
-        stresses, _ = element_stresses_3d(
-            self.pad.normals, velocities[:, None, :], self.surface_height - centres[..., 2],
-            self.law, closed=self.pad.closed, cohesion=self.cohesion, inertia=self.inertia,
-        )  # fmt: skip
-        return np.einsum("kni,n->ki", stresses, self.pad.areas)
+        return self.evaluator.evaluate_batch(
+            positions, np.broadcast_to(self._identity, (count, 3, 3)), velocities,
+            np.zeros((count, 3)),
+        )[0]  # fmt: skip
 
 
 #: the leg has stopped sinking when ``v_z >= -STOP_TOLERANCE |v|`` [-]: twice the
@@ -225,7 +235,7 @@ def _integrate(ground, mass, gravity, state, t0, max_time, crush_force, rtol):
     """Leg and pad together until stop, crush onset or max_time."""
 
     def rhs(t, y):
-        force = ground.forces(y[:3], y[3:])[0]
+        force = ground.force(y[:3], y[3:])
         return np.concatenate([y[3:], force / mass - np.array([0.0, 0.0, gravity])])
 
     def stop(t, y):
@@ -239,7 +249,7 @@ def _integrate(ground, mass, gravity, state, t0, max_time, crush_force, rtol):
     if crush_force is not None:
 
         def crush(t, y):
-            return ground.forces(y[:3], y[3:])[0, 2] - crush_force
+            return ground.force(y[:3], y[3:])[2] - crush_force
 
         crush.terminal, crush.direction = True, 1.0
         events.append(crush)
@@ -267,7 +277,7 @@ def touchdown(
     velocity,
     gravity=None,
     inertia=False,
-    surface_height=0.0,
+    surface=None,
     max_time=100.0,
     rtol=1e-10,
 ):
@@ -285,8 +295,9 @@ def touchdown(
         Name (``"moon"``, ...) or value [m/s^2]; default the material's.
     inertia : bool
         Add the dynamic-RFT inertial stress.
-    surface_height : float
-        [m].
+    surface : FlatSurface or float, optional
+        The free surface (:mod:`terradyn.surface`) or its height [m]
+        (default the plane ``z = 0``).
     max_time : float
         Give up after this long [s] (``stopped`` is then False).
     rtol : float
@@ -329,19 +340,21 @@ def touchdown(
     max_time = positive(max_time, "max_time", unit="s")
     g = material.gravity if gravity is None else surface_gravity(gravity)
     medium = at_gravity(material, g)
-    law, cohesion, inertial, _ = medium_parameters(medium, inertia=inertia)
+    medium_parameters(medium, inertia=inertia)  # a missing density or lambda: named error
+    surface = as_surface(surface)
     pad = leg.footpad
     size = float(pad.size())
     speed = float(np.linalg.norm(velocity))
     froude = froude_number(speed, g, size) if size > 0 else float("inf")
     if not inertia:
-        _warn_froude(speed, g, size, stacklevel=2)
+        warn_froude(speed, g, size, stacklevel=2)
     reference_speed = max(speed, np.sqrt(g * size))
     ground = _Ground(
-        pad, law, surface_height=surface_height, cohesion=cohesion, inertia=inertial,
-        noise_floor=1e-9 * reference_speed,
-    )  # fmt: skip
-    start = np.array([0.0, 0.0, surface_height - float(pad.lowest_height())])
+        pad, medium, surface=surface, inertia=inertia, noise_floor=1e-9 * reference_speed
+    )
+    lowest = np.array([0.0, 0.0, float(pad.lowest_height())])
+    # the pad's frame starts where its lowest point is at depth 0
+    start = np.array([0.0, 0.0, float(surface.depth(lowest))])
     state = np.concatenate([start, velocity])
     pieces_t, pieces_state, pieces_force = [], [], []
     t, stroke_used, crush_force, stopped = 0.0, 0.0, leg.crush_force, False
@@ -391,7 +404,7 @@ def touchdown(
     times = np.concatenate(pieces_t)
     states = np.concatenate(pieces_state)
     forces = np.concatenate(pieces_force)
-    depths = surface_height - (states[:, 2] + float(pad.lowest_height()))
+    depths = surface.depth(states[:, :3] + lowest)
     net_up = forces[:, 2] / leg.mass - g
     return Touchdown(
         sinkage=float(depths[-1]),
