@@ -1,6 +1,6 @@
 """Benchmark: 3D-RFT forces on a 10^4-triangle body along 1000 steps.
 
-The library's path (:func:`terradyn.stepping3d.simulate_3d`; for the 3D-RFT
+The library's path (:func:`terradyn.simulate`; for the 3D-RFT
 law one compiled pass over steps x elements, ``terradyn.jit``; warmed up once
 before timing, so compilation is not timed) is timed on all steps.  A plain
 per-element Python loop (pure ``math`` on floats, the local (r, theta, z)
@@ -19,11 +19,11 @@ import time
 
 import numpy as np
 from scipy.spatial.transform import Rotation
-from terradyn.stepping3d import simulate_3d
 
 from terradyn.geometry import sphere
 from terradyn.kinematics import Motion
 from terradyn.laws.rft3d import AGARWAL2023_COEFFICIENTS, RFT3DLaw
+from terradyn.stepping import simulate
 
 C = AGARWAL2023_COEFFICIENTS.tolist()
 
@@ -116,9 +116,9 @@ def main():
     orientations = Rotation.from_euler("y", 2.0 * t[:, None])
     motion = Motion(positions, orientations, [0.05, 0.0, -0.12], [0.0, 2.0, 0.0], t)
     law = RFT3DLaw(1.0e6)
-    simulate_3d(body, law, motion)  # warm-up
+    simulate(body, law, motion)  # warm-up
     start = time.perf_counter()
-    history = simulate_3d(body, law, motion)
+    history = simulate(body, law, motion)
     vector_time = time.perf_counter() - start
     subset = np.linspace(k // 4, k - 1, args.loop_steps).astype(int)
     start = time.perf_counter()
@@ -127,7 +127,7 @@ def main():
     loop_time = loop_subset_time / len(subset) * k
     error = np.abs(loop - history.force[subset]).max() / np.abs(history.force[subset]).max()
     print(f"body: sphere, {body.count} triangles; {k} steps ({body.count * k:.3g} element-steps)")
-    print(f"vectorised simulate_3d, all {k} steps: {vector_time:.3f} s")
+    print(f"simulate, all {k} steps: {vector_time:.3f} s")
     print(
         f"plain per-element loop, {len(subset)} steps timed: {loop_subset_time:.2f} s; "
         f"EXTRAPOLATED to {k} steps: {loop_time:.1f} s"

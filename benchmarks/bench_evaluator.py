@@ -6,8 +6,8 @@ spin), cycled from a precomputed list, so nothing is cached between calls.
 Timed: ``evaluate`` (checked, fresh outputs), ``evaluate`` with ``out=``,
 ``evaluate_unchecked``, ``evaluate_batch`` per pose for B = 1, 10, 100, 1000,
 and in the same run the public per-step path (a one-step ``Motion`` and
-``simulate_3d``).  The call overhead alone is timed on a one-face body.  All
-compiled code is warmed up before timing; each figure is the best of several
+``terradyn.simulate``, which runs the same kernel), and the ``Motion`` alone.
+The call overhead alone is timed on a one-face body.  All compiled code is warmed up before timing; each figure is the best of several
 repeats (the machine is shared, so the best is the least disturbed).
 
 Run: ``PYTHONPATH=src python benchmarks/bench_evaluator.py [--faces-around 40]``
@@ -22,12 +22,12 @@ import warnings
 
 import numpy as np
 from scipy.spatial.transform import Rotation
-from terradyn.stepping3d import simulate_3d
 
 from terradyn.evaluator import Evaluator
 from terradyn.geometry import Elements, sphere
 from terradyn.kinematics import Motion
 from terradyn.laws.rft3d import RFT3DLaw
+from terradyn.stepping import simulate
 
 
 def best_time(function, calls, repeats=7):
@@ -97,7 +97,11 @@ def main():
         motion = Motion(
             positions[k : k + 1], rotations[k], velocities[k : k + 1], omegas[k : k + 1]
         )
-        simulate_3d(body, law, motion)
+        simulate(body, law, motion)
+
+    def motion_only(k):
+        k %= count
+        Motion(positions[k : k + 1], rotations[k], velocities[k : k + 1], omegas[k : k + 1])
 
     rows = []
     rows.append(("evaluate", best_time(checked, 2000)))
@@ -105,7 +109,8 @@ def main():
     rows.append(("evaluate_unchecked", best_time(unchecked, 2000)))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        rows.append(("Motion + simulate_3d (1 step)", best_time(public, 300)))
+        rows.append(("Motion alone (1 step)", best_time(motion_only, 1000)))
+        rows.append(("Motion + simulate (1 step)", best_time(public, 300)))
     for name, times in rows:
         print(f"  {name:34s} {_us(times)} per call")
     baseline = rows[-1][1]

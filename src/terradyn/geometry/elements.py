@@ -238,6 +238,8 @@ class Elements:
         padding is ignored.
         """
         valid = (self.areas > 0)[..., None]
+        if valid.all():  # no padding: no masked copies (this is on simulate's per-call path)
+            return (self.centres.max(axis=-2) - self.centres.min(axis=-2)).max(axis=-1)
         high = np.where(valid, self.centres, -np.inf).max(axis=-2)
         low = np.where(valid, self.centres, np.inf).min(axis=-2)
         return (high - low).max(axis=-1)
