@@ -7,7 +7,8 @@ Timed: ``evaluate`` (checked, fresh outputs), ``evaluate`` with ``out=``,
 ``evaluate_unchecked``, ``evaluate_batch`` per pose for B = 1, 10, 100, 1000,
 and in the same run the public per-step path (a one-step ``Motion`` and
 ``terradyn.simulate``, which runs the same kernel), and the ``Motion`` alone.
-The call overhead alone is timed on a one-face body.  All compiled code is warmed up before timing; each figure is the best of several
+The call overhead alone is timed on a one-face body.  All compiled code
+is warmed up before timing; each figure is the best of several
 repeats (the machine is shared, so the best is the least disturbed).
 
 Run: ``PYTHONPATH=src python benchmarks/bench_evaluator.py [--faces-around 40]``
