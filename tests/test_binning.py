@@ -19,8 +19,9 @@ from terradyn.geometry.mesh import from_triangles
 from terradyn.kinematics import translation
 from terradyn.laws import RFT3DLaw
 from terradyn.laws.projection import ProjectedLaw
+from terradyn.medium import InertiaWarning
 from terradyn.shadowing import screened
-from terradyn.stepping3d import InertiaWarning, simulate_3d
+from terradyn.stepping import simulate
 from terradyn.translation import force_vs_depth, translation_forces
 
 # ----------------------------------------------------------------------------- binning
@@ -117,13 +118,15 @@ BODIES = {
 
 
 def _stepped(body, law, direction, depths, *, moment_point, inertia=False, speed=0.02):
-    """The same translation by the stepping simulation: the lowest vertex starts on
-    the surface and sinks by ``depths``."""
+    """The same translation by the stepping simulation (``return_stresses=True``
+    makes a 3D translation step instead of taking the binned path): the lowest
+    vertex starts on the surface and sinks by ``depths``."""
     start = (0.0, 0.0, -float(body.lowest_height()))
     motion = translation(
         direction=direction, distances=depths / -direction[2], start=start, speed=speed
     )
-    return simulate_3d(body, law, motion, moment_point=moment_point, inertia=inertia)
+    return simulate(body, law, motion, moment_point=moment_point, inertia=inertia, shadowing=True,
+                    return_stresses=True)  # fmt: skip
 
 
 @pytest.mark.parametrize("name", sorted(BODIES))

@@ -41,7 +41,7 @@ _LAZY_MODULES = frozenset(
         "materials",
         "plotting",
         "shadowing3d",
-        "stepping3d",
+        "medium",
         "study",
         "surface",
     }
@@ -65,7 +65,6 @@ __all__ = [
     "materials",
     "resultants",
     "simulate",
-    "stepping3d",
 ]
 
 

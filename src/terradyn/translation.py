@@ -53,9 +53,9 @@ from terradyn.geometry.elements import Elements
 from terradyn.history import ForceHistory
 from terradyn.kinematics import unit_direction
 from terradyn.laws.projection import as_law3d
+from terradyn.medium import medium_parameters, warn_froude
 from terradyn.shadowing import screened_translation
 from terradyn.shadowing3d import element_triangles, screened_translation_3d
-from terradyn.stepping3d import _warn_froude, medium_parameters
 
 __all__ = ["force_vs_depth", "translation_forces"]
 
@@ -91,14 +91,20 @@ def _screened_2d(body, direction, leading):
     return shaded.reshape(body.areas.shape)
 
 
-def _screened_3d(body, direction, leading):
-    """:func:`~terradyn.shadowing3d.screened_translation_3d` on the triangles of
-    the body's corners; a loop over the bodies of a batch."""
+def require_corners(body):
+    """Refuse 3D shadowing of a body without corners (the message names
+    ``shadowing``): the obstacles are the faces' true shapes."""
     if body.corners is None:
         raise ValueError(
             "shadowing: a 3D body needs its corners (Elements(..., corners=...)) for "
             "shadowing; give them or pass shadowing=False"
         )
+
+
+def _screened_3d(body, direction, leading):
+    """:func:`~terradyn.shadowing3d.screened_translation_3d` on the triangles of
+    the body's corners; a loop over the bodies of a batch."""
+    require_corners(body)
     n, p = body.count, body.corners.shape[-2]
     centres = body.centres.reshape(-1, n, 3)
     normals = body.normals.reshape(-1, n, 3)
@@ -155,7 +161,7 @@ def translation_forces(
         per body (zero area: padding).
     material : Material or stress law
         2D: a law with ``alpha``.  3D: through
-        :func:`terradyn.stepping3d.medium_parameters` (a 2D law is projected,
+        :func:`terradyn.medium.medium_parameters` (a 2D law is projected,
         Treers et al. 2021).  A Material adds its cohesive offset [Pa] (and
         its density and inertia coefficient when ``inertia``).
     direction : numpy.ndarray, shape (d,)
@@ -365,8 +371,8 @@ def force_vs_depth(
     speed : float, optional
         Speed of the translation [m/s].  Needed with ``inertia``; without
         it, a speed whose Froude number ``v^2 / (g L)`` exceeds
-        :data:`terradyn.stepping3d.INERTIAL_FROUDE` issues an
-        :class:`~terradyn.stepping3d.InertiaWarning`.
+        :data:`terradyn.medium.INERTIAL_FROUDE` issues an
+        :class:`~terradyn.medium.InertiaWarning`.
     return_stresses : bool
         Keep per-element stresses, shape (k, n, d).
 
@@ -431,7 +437,7 @@ def force_vs_depth(
         )
     if not inertia and speed is not None:
         gravity = medium_parameters(material, inertia=False)[3]
-        _warn_froude(speed, gravity, float(body.size()))
+        warn_froude(speed, gravity, float(body.size()))
     return translation_forces(
         body, material, unit, depths, shadowing=bool(shadowing), moment_point=moment_point,
         inertia=bool(inertia), speed=speed, return_stresses=bool(return_stresses),
