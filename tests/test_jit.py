@@ -27,14 +27,14 @@ def test_every_file_with_a_compiled_function_is_fingerprinted():
 
 
 def test_an_edit_to_a_helper_changes_the_cache_folder(tmp_path):
-    # the fused 2D loop (forces.py) inlines first_order_alpha (laws/fourier.py): editing the
+    # the fused 2D loop (forces.py) inlines first_order_alpha (laws/fourier_kernel.py): editing the
     # helper alone must move the cache, since numba only watches the caller's file
     for name in jit.KERNEL_SOURCES:
         (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(PACKAGE / name, tmp_path / name)
     before = jit.fingerprint(tmp_path)
     assert before == jit.fingerprint(PACKAGE)
-    helper = tmp_path / "laws" / "fourier.py"
+    helper = tmp_path / "laws" / "fourier_kernel.py"
     helper.write_text(helper.read_text(encoding="utf-8") + "\n# edited\n", encoding="utf-8")
     assert jit.fingerprint(tmp_path) != before
     assert jit.cache_directory() is None or jit.fingerprint(PACKAGE) in str(jit.cache_directory())

@@ -7,11 +7,12 @@ for the frame, the law and the masks of each element (measured in
 ``benchmarks/bench_core.py``).  A compiled loop does the same arithmetic in
 one pass.  Each compiled function is the only implementation of what it
 computes (the trig-free element frame of :mod:`terradyn.conventions`, the
-Fourier sum of :mod:`terradyn.laws.fourier`, the 3D-RFT law in the fixed
-frame, and the fused stress loops of :mod:`terradyn.forces` and
-:mod:`terradyn.stepping3d`); the angle-based definitions they are tested
-against (``conventions.intrusion_angles``, ``laws.fourier.design_matrix``,
-``laws.rft3d.basis`` and ``local_alpha``) stay in NumPy.
+Fourier sum of :mod:`terradyn.laws.fourier_kernel`, the 3D-RFT law in the
+fixed frame of :mod:`terradyn.laws.rft3d_kernel`, and the fused stress loops
+of :mod:`terradyn.forces` and :mod:`terradyn.stepping3d`); the angle-based
+definitions they are tested against (``conventions.intrusion_angles``,
+``laws.fourier_terms.design_matrix``, ``laws.rft3d_reference.basis`` and
+``local_alpha``) stay in NumPy.
 
 Options, and why:
 
@@ -69,8 +70,8 @@ KERNEL_SOURCES = (
     "jit.py",
     "conventions.py",
     "forces.py",
-    "laws/fourier.py",
-    "laws/rft3d.py",
+    "laws/fourier_kernel.py",
+    "laws/rft3d_kernel.py",
     "stepping3d.py",
     "binning.py",
     "shadowing3d.py",
