@@ -95,10 +95,10 @@ def test_vector_form_matches_local_frame_and_rotates(beta, gamma, psi, turn):
 
 @settings(max_examples=40, deadline=None)
 @given(beta=st.floats(0.0, np.pi), gamma=st.floats(-1.5, 1.5), psi=angles)
-def test_mirror_symmetry_across_the_plane_of_motion(beta, gamma, psi):
+def test_mirror_symmetry_across_the_plane_of_motion(li2013_generic, beta, gamma, psi):
     n, v = _local_frame_vectors(beta, gamma, psi)
     mirror = np.array([1.0, -1.0, 1.0])
-    for law in (RFT3DLaw(1.0), ProjectedLaw(td.materials.get("li2013-generic"))):
+    for law in (RFT3DLaw(1.0), ProjectedLaw(li2013_generic)):
         a = law.stress_per_depth(n, v)
         b = law.stress_per_depth(n * mirror, v * mirror)
         assert b == pytest.approx(a * mirror, abs=1e-6 * max(1.0, np.abs(a).max()))
@@ -159,11 +159,11 @@ def _f23(s):
                                + math.atanh(0.973746396532650)) / 5.81083560370960  # fmt: skip
 
 
-def test_projection_hand_case_wall_moving_obliquely():
+def test_projection_hand_case_wall_moving_obliquely(li2013_generic):
     # wall facing +x moving along (1, 1, 0)/sqrt 2: e2 = +x, e1 = e2 x z = -y,
     # v.e1 = -1/sqrt 2, v23 = (1/sqrt 2, 0, 0); the 2D law at (beta, gamma) = (90, 0) deg
     # is alpha_x = 0.37, alpha_z = 0.037 (literature.md section 2, zeta = 1 N/cm^3)
-    law = ProjectedLaw(td.materials.get("li2013-generic"))
+    law = ProjectedLaw(li2013_generic)
     s = 1 / np.sqrt(2)
     stress = law.stress_per_depth([1.0, 0.0, 0.0], [s, s, 0.0]) / 1e6
     expected = [-0.37 * _f23(s), -0.2035 * _f1(s), 0.037 * _f23(s)]
@@ -178,8 +178,8 @@ def test_projection_weights_are_the_published_ones():
     assert plane_weight(s) == pytest.approx([_f23(x) for x in s], abs=1e-14)
 
 
-def test_as_law3d():
-    generic = td.materials.get("li2013-generic")
+def test_as_law3d(li2013_generic):
+    generic = li2013_generic
     assert isinstance(as_law3d(generic), ProjectedLaw)
     law = RFT3DLaw(1.0)
     assert as_law3d(law) is law
@@ -203,18 +203,18 @@ def test_rft3d_material_json_round_trip(tmp_path):
     assert (back.density, back.inertia_coefficient, back.cohesion) == (1600.0, 1.2, 150.0)
 
 
-def test_old_material_files_still_load(tmp_path):
-    path = td.materials.save(td.materials.get("li2013-generic"), tmp_path / "generic.json")
+def test_old_material_files_still_load(tmp_path, li2013_generic):
+    path = td.materials.save(li2013_generic, tmp_path / "generic.json")
     back = td.materials.load(path)
     assert back.density is None and back.inertia_coefficient is None and back.cohesion == 0.0
 
 
-def test_bad_new_fields_are_named(tmp_path):
+def test_bad_new_fields_are_named(tmp_path, li2013_generic):
     import json
 
     from terradyn.io.material_json import material_from_dict, material_to_dict
 
-    data = material_to_dict(td.materials.get("li2013-generic"))
+    data = material_to_dict(li2013_generic)
     for key, value in (("density_kg_m3", -1.0), ("inertia_coefficient", "x"),
                        ("cohesion_Pa", float("nan"))):  # fmt: skip
         bad = dict(data, **{key: value})

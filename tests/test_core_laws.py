@@ -41,20 +41,20 @@ CHECK_VALUES = [
 
 
 @pytest.mark.parametrize(("angles_deg", "expected"), CHECK_VALUES)
-def test_generic_law_check_values(angles_deg, expected):
-    law = td.materials.get("li2013-generic")
+def test_generic_law_check_values(li2013_generic, angles_deg, expected):
+    law = li2013_generic
     alpha_x, alpha_z = law.alpha(*np.radians(angles_deg))
     assert float(alpha_x) / N_PER_CM3 == pytest.approx(expected[0], abs=5e-5)
     assert float(alpha_z) / N_PER_CM3 == pytest.approx(expected[1], abs=5e-5)
 
 
-def test_generic_law_hand_calculation_30_45():
+def test_generic_law_hand_calculation_30_45(li2013_generic):
     # beta = 30, gamma = 45 deg, written out term by term (2 beta = 60 deg):
     # alpha_z = 0.206 + 0.169 cos60 + 0.212 sin105 + 0.358 sin45 + 0.055 sin(-15)
     #         = 0.206 + 0.0845 + 0.2047763 + 0.2531442 - 0.0142350 = 0.7341855
     # alpha_x = -0.124 cos105 + 0.253 cos45 + 0.007 cos(-15) + 0.088 sin60
     #         = 0.0320936 + 0.1788980 + 0.0067615 + 0.0762102 = 0.2939633
-    law = td.materials.get("li2013-generic")
+    law = li2013_generic
     alpha_x, alpha_z = law.alpha(math.radians(30), math.radians(45))
     assert float(alpha_z) / N_PER_CM3 == pytest.approx(0.7341855, abs=1e-7)
     assert float(alpha_x) / N_PER_CM3 == pytest.approx(0.2939633, abs=1e-7)
@@ -139,8 +139,8 @@ def test_literature_laws_mirror_symmetry_and_pi_periodicity(name):
     np.testing.assert_allclose(az_p, az, rtol=0, atol=atol)
 
 
-def test_alpha_broadcasts_and_takes_radians():
-    law = td.materials.get("li2013-generic")
+def test_alpha_broadcasts_and_takes_radians(li2013_generic):
+    law = li2013_generic
     ax, az = law.alpha(np.zeros((3, 1)), np.radians([0.0, 45.0, 90.0, 45.0]))
     assert ax.shape == az.shape == (3, 4)
     # degrees-twice pitfall (LIT6): radians(radians(45)) is 0.0137 rad, where alpha_z is
@@ -191,8 +191,8 @@ def test_law_and_preset_errors_name_the_field(call, match):
         call()
 
 
-def test_material_errors():
-    law = td.materials.get("li2013-generic").law
+def test_material_errors(li2013_generic):
+    law = li2013_generic.law
     with pytest.raises(ValueError, match="name: expected a non-empty string"):
         td.Material(name="", law=law)
     with pytest.raises(TypeError, match="law: expected a stress law"):

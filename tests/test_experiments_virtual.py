@@ -25,10 +25,10 @@ def quiet(**options):
     return settings
 
 
-def test_plate_force_is_alpha_area_depth_for_the_li_law():
+def test_plate_force_is_alpha_area_depth_for_the_li_law(li2013_generic):
     # Li et al. 2013 generic law, zeta = 1 N/cm^3: alpha_z(0, 90 deg) = 1 N/cm^3
     # (literature.md s. 2); at centre depth 8 cm, Fz = 1e6 N/m^3 * 9.5e-4 m^2 * 0.08 m = 76 N
-    law = td.materials.get("li2013-generic")
+    law = li2013_generic
     data = td.experiments.simulate_experiment(
         law, protocol=protocol([0], [90], repeats=1), output_rate=100, **quiet()
     )
@@ -40,9 +40,9 @@ def test_plate_force_is_alpha_area_depth_for_the_li_law():
     assert trial.force[i, 0] == pytest.approx(0.0, abs=1e-9)
 
 
-def test_check_values_of_the_li_law_through_the_whole_chain():
+def test_check_values_of_the_li_law_through_the_whole_chain(li2013_generic):
     # literature.md s. 2: beta 30, gamma 45 deg -> alpha_x 0.2940, alpha_z 0.7342 (zeta = 1)
-    law = td.materials.get("li2013-generic")
+    law = li2013_generic
     data = td.experiments.simulate_experiment(
         law, protocol=protocol([30], [45], repeats=1), output_rate=100, **quiet()
     )
@@ -51,8 +51,8 @@ def test_check_values_of_the_li_law_through_the_whole_chain():
     assert table.alpha_z[0] / 1e6 == pytest.approx(0.7342, abs=1e-4)
 
 
-def test_rod_and_cohesion_add_their_hand_calculated_forces():
-    law = td.materials.get("demo-powder")
+def test_rod_and_cohesion_add_their_hand_calculated_forces(demo_powder):
+    law = demo_powder
     rod_drag, cohesion = 50.0, 200.0  # N/m, Pa
     data = td.experiments.simulate_experiment(
         law, protocol=protocol([0], [60], repeats=1), output_rate=100,
@@ -96,9 +96,9 @@ def test_cohesive_offset_is_the_materials_cohesion_in_the_core():
     assert table.intercept_x[0] == pytest.approx(ax * 300.0 / 2.5e5, rel=1e-4)
 
 
-def test_write_and_read_back_keep_the_data(tmp_path):
+def test_write_and_read_back_keep_the_data(tmp_path, demo_powder):
     data = td.experiments.simulate_experiment(
-        td.materials.get("demo-powder"), protocol=protocol([0, 45], [0, 90]), output_rate=20
+        demo_powder, protocol=protocol([0, 45], [0, 90]), output_rate=20
     )
     folder = td.experiments.write(data, tmp_path / "plates")
     again = td.experiments.read(folder)
@@ -116,8 +116,8 @@ def test_write_and_read_back_keep_the_data(tmp_path):
         td.experiments.write(data, folder)
 
 
-def test_options_are_checked():
-    law = td.materials.get("demo-powder")
+def test_options_are_checked(demo_powder):
+    law = demo_powder
     with pytest.raises(ValueError, match="output_rate"):
         td.experiments.simulate_experiment(law, output_rate=300)
     with pytest.raises(ValueError, match="noise"):

@@ -15,13 +15,11 @@ from terradyn.experiments import writer
 
 
 @pytest.fixture(scope="module")
-def small():
+def small(demo_powder):
     protocol = td.experiments.StudyProtocol(
         attack_angles=[0.0], intrusion_angles=[math.pi / 2], repeats=1
     )
-    return td.experiments.simulate_experiment(
-        td.materials.get("demo-powder"), protocol=protocol, output_rate=50
-    )
+    return td.experiments.simulate_experiment(demo_powder, protocol=protocol, output_rate=50)
 
 
 def renamed(data, names, metadata=None):

@@ -12,9 +12,9 @@ from terradyn.fitting.compare import horizontal_vertical_ratio, law_maps, scaled
 from terradyn.fitting.validation import validate_forces
 
 
-def test_ratio_of_the_li_generic_law():
+def test_ratio_of_the_li_generic_law(li2013_generic):
     # literature.md s. 2: alpha_x(90, 0) = 0.3700 and alpha_z(0, 90) = 1 (zeta = 1)
-    assert horizontal_vertical_ratio(td.materials.get("li2013-generic")) == pytest.approx(
+    assert horizontal_vertical_ratio(li2013_generic) == pytest.approx(
         0.3700, abs=5e-5
     )
     # zeta cancels in the ratio
@@ -23,11 +23,11 @@ def test_ratio_of_the_li_generic_law():
     ) == pytest.approx(0.3700, abs=5e-5)
 
 
-def test_ratio_of_the_demo_powder_is_larger():
+def test_ratio_of_the_demo_powder_is_larger(demo_powder):
     # hand calculation from the preset: alpha_x(90, 0) = 0.25 (C11 (-1) + C01 + C-11 (-1))
     # = 0.25 (0.08 + 0.42 - 0.01) and alpha_z(0, 90) = 0.25 (0.30 + 0.10 + 0.18 + 0.38 + 0.04)
     # -> 0.49 / 1.00
-    assert horizontal_vertical_ratio(td.materials.get("demo-powder")) == pytest.approx(0.49)
+    assert horizontal_vertical_ratio(demo_powder) == pytest.approx(0.49)
 
 
 def test_scaled_coefficients_divide_by_the_vertical_scale():
@@ -40,16 +40,16 @@ def test_scaled_coefficients_divide_by_the_vertical_scale():
     assert generic["B[0,1]"] == pytest.approx(0.358)
 
 
-def test_law_maps_and_their_difference():
-    first, second = td.materials.get("demo-powder"), td.materials.get("li2013-generic")
+def test_law_maps_and_their_difference(demo_powder, li2013_generic):
+    first, second = demo_powder, li2013_generic
     difference = law_maps(first) - law_maps(second)
     assert difference.alpha_z.shape == (91, 181)
     j, i = 90, 90  # gamma = 90 deg, beta = 0
     assert difference.alpha_z[j, i] == pytest.approx(0.25e6 - 1.0e6)
 
 
-def test_validation_of_an_exact_and_a_scaled_curve():
-    law = td.materials.get("demo-powder")
+def test_validation_of_an_exact_and_a_scaled_curve(demo_powder):
+    law = demo_powder
     body = td.geometry.curved_plate(chord=0.06, sagitta=0.015, width=0.038)
     depth = np.linspace(0.0, 0.05, 26)
     exact = td.force_vs_depth(body, law, gamma=math.radians(45), depths=depth).force
@@ -66,15 +66,11 @@ def test_validation_of_an_exact_and_a_scaled_curve():
         validate_forces(body, law, depth=depth, force=exact[:5], gamma=1.0)
 
 
-def test_figures_are_made_without_a_display(tmp_path):
+def test_figures_are_made_without_a_display(tmp_path, demo_powder, demo_grid_dataset):
     from terradyn.plotting import fitting as figures
     from terradyn.plotting._backend import save
 
-    law = td.materials.get("demo-powder")
-    data = td.experiments.simulate_experiment(
-        law, protocol=td.experiments.StudyProtocol(attack_angles=np.radians([-45, 0, 45]),
-        intrusion_angles=np.radians([0, 45, 90])), output_rate=25,
-    )  # fmt: skip
+    law, data = demo_powder, demo_grid_dataset
     table = td.fitting.alpha_table(data)
     fit = td.fitting.fit_law(table, "li2013", bootstrap=20)
     made = [

@@ -12,12 +12,12 @@ import terradyn as td
 
 
 @pytest.fixture(scope="module")
-def small():
+def small(demo_powder):
     protocol = td.experiments.StudyProtocol(
         attack_angles=[0.5], intrusion_angles=[math.pi / 2], repeats=2
     )
     return td.experiments.simulate_experiment(
-        td.materials.get("demo-powder"), protocol=protocol, output_rate=50, seed=3
+        demo_powder, protocol=protocol, output_rate=50, seed=3
     )
 
 
@@ -29,11 +29,9 @@ def test_two_trials_with_the_same_cell_and_repeat_are_refused_naming_both(small)
         td.fitting.alpha_table(data)
 
 
-def test_two_drags_with_the_same_depth_and_repeat_are_refused():
+def test_two_drags_with_the_same_depth_and_repeat_are_refused(demo_powder):
     protocol = td.experiments.StudyProtocol(attack_angles=[0.0], intrusion_angles=[0.0], repeats=1)
-    data = td.experiments.simulate_experiment(
-        td.materials.get("demo-powder"), protocol=protocol, output_rate=50
-    )
+    data = td.experiments.simulate_experiment(demo_powder, protocol=protocol, output_rate=50)
     plate = data.plates()[0]
     copy = dataclasses.replace(plate, trial_id="copy")
     doubled = td.experiments.ExperimentDataset((*data.trials, copy), data.metadata)

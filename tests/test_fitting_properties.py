@@ -36,8 +36,8 @@ def test_full_series_fitted_back_from_its_own_values(values):
 
 @settings(max_examples=20, deadline=None)
 @given(scale=st.floats(0.1, 10.0))
-def test_fit_scales_with_the_data(scale):
-    law = td.materials.get("demo-powder")
+def test_fit_scales_with_the_data(demo_powder, scale):
+    law = demo_powder
     ax, az = law.alpha(BETA, GAMMA)
     base = td.fitting.AlphaTable(BETA, GAMMA, {"alpha_x": ax, "alpha_z": az})
     scaled = td.fitting.AlphaTable(BETA, GAMMA, {"alpha_x": scale * ax, "alpha_z": scale * az})

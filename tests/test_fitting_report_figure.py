@@ -12,12 +12,12 @@ from terradyn.cli.main import main
 
 
 @pytest.fixture(scope="module")
-def drags():
+def drags(demo_powder):
     protocol = td.experiments.StudyProtocol(
         attack_angles=[0.0], intrusion_angles=[0.0, math.pi / 2], repeats=1
     )
     return td.experiments.simulate_experiment(
-        td.materials.get("demo-powder"), protocol=protocol, output_rate=50, rod_drag=200.0
+        demo_powder, protocol=protocol, output_rate=50, rod_drag=200.0
     )
 
 
@@ -65,19 +65,10 @@ def test_fit_cli_defaults_are_the_library_constants():
     assert args.steady_fraction == td.fitting.DEFAULT_STEADY_FRACTION
 
 
-def test_fit_cli_passes_its_settings_to_the_figure(tmp_path, monkeypatch):
+def test_fit_cli_passes_its_settings_to_the_figure(tmp_path, monkeypatch, demo_grid_dataset):
     from terradyn.plotting import fitting as figures
 
-    folder = td.experiments.write(
-        td.experiments.simulate_experiment(
-            td.materials.get("demo-powder"), output_rate=25,
-            protocol=td.experiments.StudyProtocol(
-                attack_angles=np.radians([-45, 0, 45]),
-                intrusion_angles=np.radians([0, 45, 90]),
-            ),
-        ),
-        tmp_path / "plates",
-    )  # fmt: skip
+    folder = td.experiments.write(demo_grid_dataset, tmp_path / "plates")
     seen = {}
     real = figures.plot_stress_lines
 

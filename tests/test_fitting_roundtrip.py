@@ -27,30 +27,33 @@ AREA = 0.025 * 0.038
 
 
 @pytest.fixture(scope="module")
-def demo_law():
-    return td.materials.get("demo-powder")
+def noise_free_data(demo_powder):
+    # shared by the two noise-free round trips (the same virtual experiment)
+    return td.experiments.simulate_experiment(
+        demo_powder, output_rate=50, noise=0.0, repeat_scatter=0.0, cohesive_offset=250.0
+    )
 
 
 def truth_of(law, terms):
     return coefficients_in(law.law, terms)
 
 
-def test_noise_free_round_trip_is_exact(demo_law):
-    data = td.experiments.simulate_experiment(
-        demo_law, output_rate=50, noise=0.0, repeat_scatter=0.0, cohesive_offset=250.0
-    )
+def test_noise_free_round_trip_is_exact(demo_powder, noise_free_data):
+    data = noise_free_data
     fit = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=0)
     estimate = np.array([fit.coefficients[t] for t in fit.terms])
-    np.testing.assert_allclose(estimate, truth_of(demo_law, fit.terms), rtol=0, atol=5e-6 * N_CM3)
+    np.testing.assert_allclose(
+        estimate, truth_of(demo_powder, fit.terms), rtol=0, atol=5e-6 * N_CM3
+    )
     assert fit.r_squared > 0.999999
 
 
-def test_li2013_terms_recover_the_published_coefficients():
+def test_li2013_terms_recover_the_published_coefficients(li2013_generic):
     # Li, Zhang and Goldman 2013 (literature.md s. 2), zeta = 1 N/cm^3
     published = {"A[0,0]": 0.206, "A[1,0]": 0.169, "B[1,1]": 0.212, "B[0,1]": 0.358,
                  "B[-1,1]": 0.055, "C[1,1]": -0.124, "C[0,1]": 0.253, "C[-1,1]": 0.007,
                  "D[1,0]": 0.088}  # fmt: skip
-    law = td.materials.get("li2013-generic")
+    law = li2013_generic
     data = td.experiments.simulate_experiment(
         law, output_rate=50, noise=0.0, repeat_scatter=0.0, rod_drag=80.0
     )
@@ -59,15 +62,15 @@ def test_li2013_terms_recover_the_published_coefficients():
         assert fit.coefficients[term] / N_CM3 == pytest.approx(value, abs=5e-6)
 
 
-def test_noisy_round_trip_within_tolerance(demo_law):
+def test_noisy_round_trip_within_tolerance(demo_powder):
     cohesion = 300.0
     data = td.experiments.simulate_experiment(
-        demo_law, output_rate=50, seed=11, cohesive_offset=cohesion
+        demo_powder, output_rate=50, seed=11, cohesive_offset=cohesion
     )
     table = td.fitting.alpha_table(data)
     fit = td.fitting.fit_law(table, "full", bootstrap=200, seed=1)
     estimate = np.array([fit.coefficients[t] for t in fit.terms])
-    np.testing.assert_allclose(estimate, truth_of(demo_law, fit.terms), atol=0.025 * N_CM3)
+    np.testing.assert_allclose(estimate, truth_of(demo_powder, fit.terms), atol=0.025 * N_CM3)
     assert fit.r_squared > 0.99
     assert all(
         np.isfinite(fit.standard_errors[t]) and fit.standard_errors[t] > 0 for t in fit.terms
@@ -94,10 +97,8 @@ def test_noisy_round_trip_within_tolerance(demo_law):
     )
 
 
-def test_noise_free_cohesion_round_trip_is_exact(demo_law):
-    data = td.experiments.simulate_experiment(
-        demo_law, output_rate=50, noise=0.0, repeat_scatter=0.0, cohesive_offset=250.0
-    )
+def test_noise_free_cohesion_round_trip_is_exact(noise_free_data):
+    data = noise_free_data
     fit = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=0)
     assert fit.cohesion == pytest.approx(250.0, abs=0.05)
     assert all(math.isnan(v) for v in fit.cohesion_interval)  # bootstrap=0: no interval
@@ -124,12 +125,12 @@ def test_fit_cohesion_by_hand():
     assert all(math.isnan(v) for v in td.fitting.fit_cohesion([np.nan], [1.0], 2.0))
 
 
-def test_bootstrap_intervals_cover_at_about_their_nominal_rate(demo_law):
+def test_bootstrap_intervals_cover_at_about_their_nominal_rate(demo_powder):
     terms = td.laws.FULL_TERMS
-    truth = truth_of(demo_law, terms)
+    truth = truth_of(demo_powder, terms)
     beta = np.radians(np.tile([-60, -30, 0, 30, 60, 90], 4))
     gamma = np.radians(np.repeat([0, 30, 60, 90], 6))
-    ax, az = demo_law.alpha(beta, gamma)
+    ax, az = demo_powder.alpha(beta, gamma)
     hits = 0
     seeds = 200
     for seed in range(seeds):
@@ -148,16 +149,16 @@ def test_bootstrap_intervals_cover_at_about_their_nominal_rate(demo_law):
     assert 0.86 <= coverage <= 0.94, coverage
 
 
-def test_rod_subtraction_changes_the_answer_by_the_rod_drag(demo_law):
+def test_rod_subtraction_changes_the_answer_by_the_rod_drag(demo_powder):
     rod_drag = 200.0  # N/m
     data = td.experiments.simulate_experiment(
-        demo_law, protocol=td.experiments.StudyProtocol(attack_angles=[0.0, 0.5],
+        demo_powder, protocol=td.experiments.StudyProtocol(attack_angles=[0.0, 0.5],
         intrusion_angles=[math.pi / 2, math.pi / 4]), output_rate=50, noise=0.0,
         repeat_scatter=0.0, rod_drag=rod_drag,
     )  # fmt: skip
     with_rod = td.fitting.alpha_table(data)
     without = td.fitting.alpha_table(data, subtract_rod=False)
-    ax, az = demo_law.alpha(with_rod.attack_angle, with_rod.intrusion_angle)
+    ax, az = demo_powder.alpha(with_rod.attack_angle, with_rod.intrusion_angle)
     np.testing.assert_allclose(with_rod.alpha_z, az, rtol=1e-5)
     np.testing.assert_allclose(with_rod.alpha_x, ax, atol=1e-5 * N_CM3)
     # hand calculation: the rod adds rod_drag * sin(gamma) / A to alpha_z and
@@ -170,15 +171,15 @@ def test_rod_subtraction_changes_the_answer_by_the_rod_drag(demo_law):
     assert np.min(without.alpha_z / with_rod.alpha_z) > 1.5  # it matters
 
 
-def test_horizontal_drags_use_steady_state_at_three_depths(demo_law):
+def test_horizontal_drags_use_steady_state_at_three_depths(demo_powder):
     data = td.experiments.simulate_experiment(
-        demo_law, protocol=td.experiments.StudyProtocol(attack_angles=[0.0, 1.0],
+        demo_powder, protocol=td.experiments.StudyProtocol(attack_angles=[0.0, 1.0],
         intrusion_angles=[0.0]), output_rate=50, noise=0.0, repeat_scatter=0.0,
     )  # fmt: skip
     drags = data.plates()
     assert sorted({round(t.drag_depth, 6) for t in drags}) == [0.03, 0.06, 0.09]
     table = td.fitting.alpha_table(data)
-    ax, az = demo_law.alpha(table.attack_angle, 0.0)
+    ax, az = demo_powder.alpha(table.attack_angle, 0.0)
     # what is left of the transient 1 - exp(-travel / 5 mm) after 5 cm: < 1e-4
     np.testing.assert_allclose(table.alpha_x, ax, rtol=1e-4)
     np.testing.assert_allclose(table.alpha_z, az, rtol=1e-4)
@@ -187,8 +188,8 @@ def test_horizontal_drags_use_steady_state_at_three_depths(demo_law):
     assert np.all(biased.alpha_z < az)
 
 
-def test_sparse_grid_fails_naming_the_terms():
-    law = td.materials.get("li2013-generic")
+def test_sparse_grid_fails_naming_the_terms(li2013_generic):
+    law = li2013_generic
     beta = np.radians([-60, -30, 0, 30, 60, 90])
     gamma = np.full(6, math.pi / 2)  # gamma = 90 deg only
     ax, az = law.alpha(beta, gamma)
@@ -201,8 +202,8 @@ def test_sparse_grid_fails_naming_the_terms():
         td.fitting.fit_law(table, ["C[0,0]", "C[0,1]"])
 
 
-def test_fit_options_are_checked():
-    law = td.materials.get("li2013-generic")
+def test_fit_options_are_checked(li2013_generic):
+    law = li2013_generic
     beta = np.radians(np.tile([-60, 0, 60], 2))
     gamma = np.radians(np.repeat([45, 90], 3))
     ax, az = law.alpha(beta, gamma)
@@ -215,9 +216,9 @@ def test_fit_options_are_checked():
         td.fitting.fit_law({"alpha_x": ax}, "li2013")
 
 
-def test_material_json_carries_provenance_and_loads(tmp_path, demo_law):
+def test_material_json_carries_provenance_and_loads(tmp_path, demo_powder):
     data = td.experiments.simulate_experiment(
-        demo_law, protocol=td.experiments.StudyProtocol(), output_rate=25, seed=3
+        demo_powder, protocol=td.experiments.StudyProtocol(), output_rate=25, seed=3
     )
     fit = td.fitting.fit_law(td.fitting.alpha_table(data), "full", bootstrap=50, name="demo-fit",
                              date="2026-12-13T00:00:00+00:00")  # fmt: skip
@@ -237,9 +238,9 @@ def test_material_json_carries_provenance_and_loads(tmp_path, demo_law):
     assert force[0, 1] == pytest.approx(float(loaded.alpha(0.0, math.pi / 2)[1]) * AREA * 0.05)
 
 
-def test_alpha_table_csv_round_trip(tmp_path, demo_law):
+def test_alpha_table_csv_round_trip(tmp_path, demo_powder):
     data = td.experiments.simulate_experiment(
-        demo_law, protocol=td.experiments.StudyProtocol(attack_angles=[0.0, 0.6],
+        demo_powder, protocol=td.experiments.StudyProtocol(attack_angles=[0.0, 0.6],
         intrusion_angles=[0.0, 1.0]), output_rate=25,
     )  # fmt: skip
     table = td.fitting.alpha_table(data)
@@ -256,9 +257,9 @@ def test_alpha_table_csv_round_trip(tmp_path, demo_law):
     )
 
 
-def test_too_few_samples_in_the_window_names_the_trial(demo_law):
+def test_too_few_samples_in_the_window_names_the_trial(demo_powder):
     data = td.experiments.simulate_experiment(
-        demo_law, protocol=td.experiments.StudyProtocol(attack_angles=[0.0],
+        demo_powder, protocol=td.experiments.StudyProtocol(attack_angles=[0.0],
         intrusion_angles=[math.pi / 2]), output_rate=25,
     )  # fmt: skip
     with pytest.raises(ValueError, match=r"trial 'b0_g90_r1': 0 samples between depths 20 and 30"):

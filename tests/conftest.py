@@ -1,0 +1,37 @@
+"""Shared fixtures: the presets and virtual data sets that many test files use.
+
+All are session-scoped: they are immutable values (a :class:`terradyn.Material`
+is frozen and its coefficients are read-only; the trials of an
+:class:`~terradyn.experiments.ExperimentDataset` hold read-only arrays), so one
+instance serves every test.  A test that needs a variant builds it itself
+(``td.materials.get("li2013-generic", zeta=...)``, ``dataclasses.replace``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import terradyn as td
+
+
+@pytest.fixture(scope="session")
+def li2013_generic():
+    """The generic law of Li, Zhang and Goldman (2013) at zeta = 1 N/cm^3."""
+    return td.materials.get("li2013-generic")
+
+
+@pytest.fixture(scope="session")
+def demo_powder():
+    """The synthetic demo powder (the default medium of the virtual experiments)."""
+    return td.materials.get("demo-powder")
+
+
+@pytest.fixture(scope="session")
+def demo_grid_dataset(demo_powder):
+    """A virtual experiment on the demo powder: beta = -45, 0, 45 deg x gamma = 0, 45,
+    90 deg (one repeat each, default noise and seed), sampled at 25 Hz."""
+    protocol = td.experiments.StudyProtocol(
+        attack_angles=np.radians([-45, 0, 45]), intrusion_angles=np.radians([0, 45, 90])
+    )
+    return td.experiments.simulate_experiment(demo_powder, protocol=protocol, output_rate=25)
