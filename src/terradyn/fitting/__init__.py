@@ -12,24 +12,37 @@ True
 
 from terradyn.fitting import compare, validation
 from terradyn.fitting.cohesive_offset import fit_cohesive_offset
-from terradyn.fitting.fourier_fit import FitResult, fit_law, undetermined_terms
+from terradyn.fitting.fourier_fit import (
+    BOOTSTRAP_METHODS,
+    COHESIVE_OFFSET_RULES,
+    FitResult,
+    fit_law,
+    undetermined_terms,
+)
 from terradyn.fitting.lines import LineFit, fit_line
 from terradyn.fitting.processing import (
     DEFAULT_DEPTH_WINDOW,
+    DEFAULT_MIN_DEPTH_SPAN,
     DEFAULT_STEADY_FRACTION,
+    INTERCEPTS,
     MIN_SAMPLES,
     alpha_table,
     plate_stress,
 )
-from terradyn.fitting.table import AlphaTable, read_alpha_table, write_alpha_table
+from terradyn.fitting.table import AlphaTable, TrialUse, read_alpha_table, write_alpha_table
 
 __all__ = [
+    "BOOTSTRAP_METHODS",
+    "COHESIVE_OFFSET_RULES",
     "DEFAULT_DEPTH_WINDOW",
+    "DEFAULT_MIN_DEPTH_SPAN",
     "DEFAULT_STEADY_FRACTION",
+    "INTERCEPTS",
     "MIN_SAMPLES",
     "AlphaTable",
     "FitResult",
     "LineFit",
+    "TrialUse",
     "alpha_table",
     "compare",
     "fit_cohesive_offset",

@@ -7,27 +7,47 @@ means of three trials).  Standard errors are the classical ones,
 ``sqrt(diag(s^2 (X^T X)^-1))`` with ``s^2 = RSS / (cells - terms)`` per
 component (NaN without residual degrees of freedom).
 
-Bootstrap confidence intervals resample the repeats of every cell with
-replacement (the same draw for alpha_x and alpha_z, i.e. whole trials),
-refit, and take percentiles.  Because the bootstrap of a mean of ``n``
-values has variance ``(n - 1)/n`` of the sampling variance, each resampled
-cell mean is moved away from the cell mean by ``sqrt(n / (n - 1))`` (the
-rescaled bootstrap), which brings the coverage of the intervals close to
-nominal even with the study's three repeats.  Cells with one repeat do not
-vary.  The random generator is seeded (``seed``).
+Bootstrap confidence intervals come in two kinds (``bootstrap_method``):
+
+* ``"trials"``: resample the repeats of every cell with replacement (the
+  same draw for alpha_x and alpha_z, i.e. whole trials), refit, and take
+  percentiles.  Because the bootstrap of a mean of ``n`` values has variance
+  ``(n - 1)/n`` of the sampling variance, each resampled cell mean is moved
+  away from the cell mean by ``sqrt(n / (n - 1))`` (the rescaled bootstrap),
+  which brings the coverage of the intervals close to nominal even with the
+  study's three repeats.  A cell with one repeat cannot vary this way.
+* ``"residuals"``: resample the cells' residuals of the Fourier fit (centred,
+  scaled by ``sqrt(c / (c - k))`` for the ``k`` fitted terms of each
+  component; one draw of cells for alpha_x, alpha_z and the intercepts) onto
+  the fitted values, refit, and take percentiles.  It needs residual degrees
+  of freedom, not repeats.
+* ``"auto"`` (default): trials when every cell has at least two repeats,
+  residuals otherwise (with one trial per cell the trial bootstrap would give
+  intervals of zero width).
+
+The random generator is seeded (``seed``).
 
 The cohesive offset of the fitted :class:`~terradyn.Material` comes from the
 table's intercepts in the core's extra-depth model (see
 :mod:`terradyn.fitting.cohesive_offset`): ``intercept = alpha * c / alpha_z(0, 90
 deg)``, least squares over the x and z intercepts of every cell, on the
-fitted law's alpha.
+fitted law's alpha.  Whether it enters the fitted material follows
+``cohesive_offset`` (``"auto"``: only when its interval excludes zero); the
+estimate, its interval and the decision with its reason are reported either
+way (:attr:`FitResult.cohesive_offset_reason`, the provenance).
+
+No NaN reaches the provenance: a value that cannot be computed (a standard
+error without residual degrees of freedom, an R^2 of constant data) is None
+with the reason under ``notes``.
 """
 
 from __future__ import annotations
 
 import datetime
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from statistics import NormalDist
 from types import MappingProxyType
 
 import numpy as np
@@ -39,7 +59,18 @@ from terradyn.fitting.table import AlphaTable
 from terradyn.laws import FourierLaw, design_matrix, term_set
 from terradyn.material import Material
 
-__all__ = ["FitResult", "fit_law", "undetermined_terms"]
+__all__ = [
+    "BOOTSTRAP_METHODS",
+    "COHESIVE_OFFSET_RULES",
+    "FitResult",
+    "fit_law",
+    "undetermined_terms",
+]
+
+#: what enters the fitted material as its cohesive offset
+COHESIVE_OFFSET_RULES = ("auto", "fit", "zero")
+#: how the bootstrap resamples
+BOOTSTRAP_METHODS = ("auto", "trials", "residuals")
 
 _RANK_TOLERANCE = 1e-9
 
@@ -119,8 +150,17 @@ class FitResult:
         intercepts of a cell share their trials, so prefer the interval.
     cohesive_offset_interval : (float, float)
         Bootstrap percentile interval of the cohesive offset at ``confidence`` [Pa]
-        (the same resamples of whole trials as the coefficients; NaN without
-        bootstrap).
+        (the same resamples as the coefficients; NaN without bootstrap).
+    cohesive_offset_rule : str
+        ``"auto"``, ``"fit"``, ``"zero"`` or ``"not estimated"``.
+    cohesive_offset_reason : str
+        Why ``material.cohesive_offset`` is what it is (the interval used and
+        whether it excludes zero).
+    bootstrap_method : str
+        ``"trials"``, ``"residuals"`` or ``"none"`` (the method used).
+    notes : tuple of str
+        Values that could not be computed (None in the provenance) and why,
+        and what the bootstrap could not do.
     """
 
     material: Material
@@ -141,8 +181,13 @@ class FitResult:
     cohesive_offset: float = float("nan")
     cohesive_offset_error: float = float("nan")
     cohesive_offset_interval: tuple = (float("nan"), float("nan"))
+    cohesive_offset_rule: str = "auto"
+    cohesive_offset_reason: str = ""
+    bootstrap_method: str = "none"
+    notes: tuple = ()
 
     def __post_init__(self):
+        object.__setattr__(self, "notes", tuple(str(n) for n in self.notes))
         object.__setattr__(self, "cohesive_offset", float(self.cohesive_offset))
         object.__setattr__(self, "cohesive_offset_error", float(self.cohesive_offset_error))
         interval = tuple(float(v) for v in self.cohesive_offset_interval)
@@ -219,9 +264,110 @@ def _bootstrap_cohesive_offset(means, fits, vertical, horizontal, table):
         return np.sum(u * means[..., 2:4], axis=(1, 2)) / np.sum(u * u, axis=(1, 2))
 
 
+def _residual_means(centre, fitted, rank, resamples, rng):
+    """Residual-bootstrap cell values, shape (b, c, q): ``fitted`` plus the centred cell
+    residuals ``centre - fitted`` drawn by cells with replacement (one draw of cells for
+    every quantity), each quantity's residuals scaled by ``sqrt(c / (c - rank))``."""
+    cells = centre.shape[0]
+    residual = centre - fitted
+    residual = residual - residual.mean(axis=0)
+    dof = cells - np.asarray(rank, dtype=float)
+    scale = np.where(dof > 0, np.sqrt(cells / np.maximum(dof, 1)), 0.0)
+    draw = np.floor(rng.random((resamples, cells)) * cells).astype(int)
+    return fitted[None] + scale[None, None, :] * residual[draw]
+
+
 def _r_squared(residual, values):
     total = np.sum((values - values.mean()) ** 2)
     return float(1.0 - residual @ residual / total) if total > 0 else float("nan")
+
+
+def _finite_or_none(value, scale=1.0):
+    value = float(value)
+    return value / scale if math.isfinite(value) else None
+
+
+def _json_ready(value, path, nulled):
+    """``value`` with every non-finite float replaced by None (``nulled`` collects where)."""
+    if isinstance(value, Mapping):
+        return {k: _json_ready(v, f"{path}.{k}" if path else str(k), nulled)
+                for k, v in value.items()}  # fmt: skip
+    if isinstance(value, (list, tuple)):
+        return [_json_ready(v, f"{path}[{i}]", nulled) for i, v in enumerate(value)]
+    if isinstance(value, (float, np.floating)):
+        if not math.isfinite(float(value)):
+            nulled.append(path)
+            return None
+        return float(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+def _legacy_rule(cohesive_offset):
+    if cohesive_offset is True:
+        return "fit"
+    if cohesive_offset is False:
+        return "not estimated"
+    if cohesive_offset not in COHESIVE_OFFSET_RULES:
+        raise ValueError(
+            f"cohesive_offset: expected one of {list(COHESIVE_OFFSET_RULES)}, got "
+            f"{cohesive_offset!r}"
+        )
+    return cohesive_offset
+
+
+def _cohesive_offset_decision(rule, estimate, error, interval, source, confidence):
+    """``(value in the material [Pa], the interval used, its source, reason)``."""
+    level = f"{100 * confidence:g} %"
+    if rule == "not estimated":
+        return 0.0, None, "", "not estimated: the material gets 0 Pa"
+    if not math.isfinite(estimate):
+        return 0.0, None, "", "the data cannot determine a cohesive offset: the material gets 0 Pa"
+    if not all(math.isfinite(v) for v in interval) and math.isfinite(error):
+        half = NormalDist().inv_cdf(0.5 + confidence / 2) * error
+        interval = (estimate - half, estimate + half)
+        source = "classical (estimate +- z standard error, normal)"
+    if not all(math.isfinite(v) for v in interval):
+        interval, source = None, ""
+    shown = "no interval" if interval is None else (
+        f"the {level} interval {interval[0]:.4g}..{interval[1]:.4g} Pa ({source})"
+    )  # fmt: skip
+    if rule == "zero":
+        return 0.0, interval, source, (
+            f"cohesive_offset='zero': the material gets 0 Pa; the estimate {estimate:.4g} Pa "
+            f"({shown}) is reported only"
+        )
+    if rule == "fit":
+        if estimate > 0:
+            return estimate, interval, source, (
+                f"cohesive_offset='fit': the material gets the estimate {estimate:.4g} Pa "
+                f"({shown})"
+            )
+        return 0.0, interval, source, (
+            f"cohesive_offset='fit': the estimate {estimate:.4g} Pa is not positive and a "
+            "material cannot hold a negative offset: 0 Pa"
+        )
+    # auto
+    if interval is None:
+        return 0.0, None, source, (
+            f"auto: the estimate {estimate:.4g} Pa has no interval (no bootstrap and no "
+            "standard error), so it cannot be told from zero: the material gets 0 Pa"
+        )
+    low, high = interval
+    if low <= 0.0 <= high:
+        return 0.0, interval, source, (
+            f"auto: {shown} includes 0, the estimate {estimate:.4g} Pa cannot be told from "
+            "zero: the material gets 0 Pa"
+        )
+    if low > 0.0:
+        return estimate, interval, source, (
+            f"auto: {shown} excludes 0: the material gets the estimate {estimate:.4g} Pa"
+        )
+    return 0.0, interval, source, (
+        f"auto: {shown} lies below 0 (estimate {estimate:.4g} Pa); a material cannot hold a "
+        "negative offset: 0 Pa (check the rod subtraction and the depth origin)"
+    )
 
 
 def fit_law(
@@ -233,7 +379,8 @@ def fit_law(
     seed=0,
     name="fitted-law",
     date=None,
-    cohesive_offset=True,
+    cohesive_offset="auto",
+    bootstrap_method="auto",
 ):
     """Fit a Fourier stress law to an alpha table.
 
@@ -245,7 +392,7 @@ def fit_law(
         The study's 18-term series (default), Li's nine-term set, or term
         names such as ``"A[1,0]"``.
     bootstrap : int
-        Number of bootstrap resamples over trials (0: no intervals).
+        Number of bootstrap resamples (0: no intervals).
     confidence : float
         Level of the bootstrap intervals.
     seed : int
@@ -254,10 +401,17 @@ def fit_law(
         Name of the fitted material.
     date : str, optional
         ISO date recorded in the provenance (default: now, UTC).
-    cohesive_offset : bool
-        Estimate the cohesive offset [Pa] from the table's intercepts (default;
-        :mod:`terradyn.fitting.cohesive_offset`).  False, or a table without
-        intercepts, gives a material without a cohesive offset.
+    cohesive_offset : {"auto", "fit", "zero"}
+        The cohesive offset [Pa] is estimated from the table's intercepts
+        (:mod:`terradyn.fitting.cohesive_offset`) and reported in every case;
+        what enters ``material.cohesive_offset``: ``"auto"`` (default) the
+        estimate only when its interval at ``confidence`` excludes zero (the
+        bootstrap interval, else estimate +- z standard error), else 0;
+        ``"fit"`` the estimate whenever it is positive; ``"zero"`` always 0.
+        (``True`` means ``"fit"`` and ``False`` skips the estimate, as before.)
+    bootstrap_method : {"auto", "trials", "residuals"}
+        Resample whole trials within cells, or the residuals of the Fourier
+        fit; ``"auto"`` (default) takes residuals when a cell has one trial.
 
     Returns
     -------
@@ -291,6 +445,12 @@ def fit_law(
     confidence = float(confidence)
     if not 0 < confidence < 1:
         raise ValueError(f"confidence: expected a level in (0, 1), got {confidence}")
+    rule = _legacy_rule(cohesive_offset)
+    if bootstrap_method not in BOOTSTRAP_METHODS:
+        raise ValueError(
+            f"bootstrap_method: expected one of {list(BOOTSTRAP_METHODS)}, got "
+            f"{bootstrap_method!r}"
+        )
     vertical = [t for t in names if t[0] in "AB"]
     horizontal = [t for t in names if t[0] in "CD"]
     values = {"x": table.alpha_x, "z": table.alpha_z}
@@ -311,18 +471,77 @@ def fit_law(
     r_squared = 1.0 - sum(rss[k] for k in used) / pooled_total if pooled_total > 0 else np.nan
     cells = len(table)
     rmse = float(np.sqrt(sum(rss[k] for k in used) / (cells * len(used))))
+    notes = []
+    components = ((horizontal, "alpha_x (C/D)"), (vertical, "alpha_z (A/B)"))
+    for part, label_part in components:
+        if part and cells - len(part) <= 0:
+            notes.append(
+                f"standard errors of the {label_part} terms {part}: None, no residual degrees "
+                f"of freedom ({cells} cells, {len(part)} terms of term set {label!r})"
+            )
+    if not np.isfinite(r_squared):
+        notes.append(
+            f"r_squared: None, the cell means do not vary ({cells} cells): R^2 is undefined"
+        )
+    law = FourierLaw(ordered, np.array([coefficients[t] for t in ordered]))
+    has_intercepts = all(name in table.repeats for name in ("intercept_x", "intercept_z"))
+    if rule != "not estimated" and not has_intercepts:
+        rule_note = (
+            "not estimated: the table has no intercepts (lines through the origin, "
+            "intercept='zero', or a table without them)"
+        )
+        rule = "not estimated"
+    else:
+        rule_note = "not estimated (cohesive_offset=False)"
+    estimate_cohesive_offset = rule != "not estimated"
+    cohesive_offset_estimate, cohesive_offset_error = float("nan"), float("nan")
+    fitted = np.broadcast_to(law.alpha(table.attack_angle, table.intrusion_angle), (2, cells))
+    vertical_scale = float(law.alpha(0.0, np.pi / 2)[1])
+    if estimate_cohesive_offset:
+        cohesive_offset_estimate, cohesive_offset_error = fit_cohesive_offset(
+            np.concatenate([table.intercept_x, table.intercept_z]),
+            fitted.ravel(),
+            vertical_scale,
+        )
     samples = np.zeros((0, len(ordered)))
     intervals = {t: (float("nan"), float("nan")) for t in ordered}
-    estimate_cohesive_offset = bool(cohesive_offset) and all(
-        name in table.repeats for name in ("intercept_x", "intercept_z")
-    )
     cohesive_offset_interval = (float("nan"), float("nan"))
+    method = "none"
     if bootstrap:
+        single = int(np.sum(table.trial_count < 2))
+        if bootstrap_method == "auto":
+            method = "residuals" if single else "trials"
+        else:
+            method = bootstrap_method
+        if method == "trials" and single:
+            notes.append(
+                f"bootstrap over trials: {single} of {cells} cells have one trial and do not "
+                "vary; their share of the intervals is missing (use the residual bootstrap)"
+            )
         rng = np.random.default_rng(seed)
-        names = ["alpha_x", "alpha_z"]
-        if estimate_cohesive_offset:
-            names += ["intercept_x", "intercept_z"]
-        means = _bootstrap_means(table, bootstrap, rng, names)  # (b, c, 2 or 4)
+        quantities = ["alpha_x", "alpha_z"]
+        with_offset = estimate_cohesive_offset and math.isfinite(cohesive_offset_estimate)
+        if with_offset:
+            quantities += ["intercept_x", "intercept_z"]
+        if method == "trials":
+            means = _bootstrap_means(table, bootstrap, rng, quantities)  # (b, c, 2 or 4)
+        else:
+            centre = np.stack([table.mean(q) for q in quantities], -1)  # (c, q)
+            model = [fitted[0] if horizontal else np.zeros(cells),
+                     fitted[1] if vertical else np.zeros(cells)]  # fmt: skip
+            rank = [len(horizontal), len(vertical)]
+            if with_offset:
+                extra = cohesive_offset_estimate / vertical_scale
+                model += [fitted[0] * extra, fitted[1] * extra]
+                rank += [0.5, 0.5]  # one parameter over the 2 c intercepts
+            centre = np.where(np.isnan(centre), np.stack(model, -1), centre)
+            means = _residual_means(centre, np.stack(model, -1), rank, bootstrap, rng)
+            for part, label_part in components:
+                if part and cells - len(part) <= 0:
+                    notes.append(
+                        f"residual bootstrap: no residual degrees of freedom for {label_part} "
+                        f"({cells} cells, {len(part)} terms): its intervals are None"
+                    )
         columns = {}
         if vertical:
             columns.update(zip(vertical, (means[..., 1] @ fits["z"][3].T).T, strict=True))
@@ -332,27 +551,35 @@ def fit_law(
         tail = 100 * (1 - confidence) / 2
         low, high = np.percentile(samples, [tail, 100 - tail], axis=0)
         intervals = {t: (float(a), float(b)) for t, a, b in zip(ordered, low, high, strict=True)}
-        if estimate_cohesive_offset:
+        if method == "residuals":
+            for part, _ in components:
+                if part and cells - len(part) <= 0:
+                    intervals.update({t: (float("nan"), float("nan")) for t in part})
+        if with_offset:
             resampled = _bootstrap_cohesive_offset(means, fits, vertical, horizontal, table)
             if np.isfinite(resampled).all():
                 cohesive_offset_interval = tuple(
                     float(v) for v in np.percentile(resampled, [tail, 100 - tail])
                 )
-    law = FourierLaw(ordered, np.array([coefficients[t] for t in ordered]))
-    cohesive_offset_estimate, cohesive_offset_error = float("nan"), float("nan")
-    if estimate_cohesive_offset:
-        fitted = np.broadcast_to(law.alpha(table.attack_angle, table.intrusion_angle), (2, cells))
-        cohesive_offset_estimate, cohesive_offset_error = fit_cohesive_offset(
-            np.concatenate([table.intercept_x, table.intercept_z]),
-            fitted.ravel(),
-            float(law.alpha(0.0, np.pi / 2)[1]),
+    source = f"bootstrap ({method})" if math.isfinite(cohesive_offset_interval[0]) else ""
+    material_cohesive_offset, decision_interval, decision_source, reason = (
+        _cohesive_offset_decision(
+            rule, cohesive_offset_estimate, cohesive_offset_error, cohesive_offset_interval,
+            source, confidence,
         )
-    material_cohesive_offset = cohesive_offset_estimate if cohesive_offset_estimate > 0 else 0.0
+    )  # fmt: skip
+    if rule == "not estimated":
+        reason = rule_note + ": the material gets 0 Pa"
     when = date or datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
     synthetic = table.metadata.get("synthetic") == "true"
+    bootstrap_text = {
+        "trials": "rescaled bootstrap over trials",
+        "residuals": "residual bootstrap over cells (residuals of the Fourier fit)",
+        "none": "no bootstrap",
+    }[method]
     provenance = {
         "method": "terradyn.fitting.fit_law: least squares of cell-mean slopes on the Fourier "
-        "design matrix; rescaled bootstrap over trials",
+        f"design matrix; {bootstrap_text}",
         "software": f"terradyn {_version()}",
         "date": when,
         "data_sha256": table.metadata.get("data_sha256", ""),
@@ -362,46 +589,72 @@ def fit_law(
         "terms": list(ordered),
         "cells": cells,
         "trials": int(table.trial_count.sum()),
+        "trials_written": table.metadata.get("trials_written", ""),
+        "trials_refused": [e.reason for e in table.refused],
+        "cells_refused": [
+            {"beta_deg": math.degrees(b), "gamma_deg": math.degrees(g), "reason": r}
+            for b, g, r in table.refused_cells
+        ],
+        "trial_accounting": table.accounting(),
         "depth_window_cm": table.metadata.get("depth_window_cm", ""),
+        "min_depth_span_cm": table.metadata.get("min_depth_span_cm", ""),
         "rod_subtracted": table.metadata.get("rod_subtracted", ""),
-        "r_squared": float(r_squared),
-        "r_squared_x": _r_squared(fits["x"][2], values["x"]) if horizontal else None,
-        "r_squared_z": _r_squared(fits["z"][2], values["z"]) if vertical else None,
-        "rmse_N_cm3": rmse / N_PER_CM3,
-        "standard_errors_N_cm3": {
-            t: (None if np.isnan(errors[t]) else float(errors[t]) / N_PER_CM3) for t in ordered
-        },
-        "cohesive_offset_Pa": None
-        if np.isnan(cohesive_offset_estimate)
-        else cohesive_offset_estimate,
-        "cohesive_offset_standard_error_Pa": None
-        if np.isnan(cohesive_offset_error)
-        else cohesive_offset_error,
+        "line_intercept": table.metadata.get("intercept", ""),
+        "r_squared": _finite_or_none(r_squared),
+        "r_squared_x": _finite_or_none(_r_squared(fits["x"][2], values["x"]))
+        if horizontal
+        else None,
+        "r_squared_z": _finite_or_none(_r_squared(fits["z"][2], values["z"]))
+        if vertical
+        else None,
+        "rmse_N_cm3": _finite_or_none(rmse, N_PER_CM3),
+        "standard_errors_N_cm3": {t: _finite_or_none(errors[t], N_PER_CM3) for t in ordered},
+        "cohesive_offset_Pa": _finite_or_none(cohesive_offset_estimate),
+        "cohesive_offset_standard_error_Pa": _finite_or_none(cohesive_offset_error),
         "cohesive_offset_confidence_interval_Pa": (
-            None if np.isnan(cohesive_offset_interval[0]) else list(cohesive_offset_interval)
+            list(cohesive_offset_interval)
+            if all(math.isfinite(v) for v in cohesive_offset_interval)
+            else None
         ),
         "cohesive_offset_method": (
             "least squares of the cell-mean intercepts (x and z) on fitted alpha / "
             "alpha_z(0, 90 deg): the extra-depth model of terradyn.Material.cohesive_offset"
-            if cohesive_offset
-            else "not estimated (cohesive_offset=False)"
+            if estimate_cohesive_offset
+            else rule_note
         ),
+        "cohesive_offset_rule": rule,
+        "cohesive_offset_decision_interval_Pa": None
+        if decision_interval is None
+        else list(decision_interval),
+        "cohesive_offset_decision_interval_source": decision_source,
+        "cohesive_offset_decision": reason,
         "cohesive_offset_in_material_Pa": material_cohesive_offset,
-        "bootstrap": {"resamples": bootstrap, "seed": seed, "confidence": confidence},
+        "bootstrap": {
+            "resamples": bootstrap,
+            "seed": seed,
+            "confidence": confidence,
+            "method": method,
+            "requested": bootstrap_method,
+        },
         "confidence_intervals_N_cm3": {
-            t: (None if np.isnan(a) else [a / N_PER_CM3, b / N_PER_CM3])
+            t: [a / N_PER_CM3, b / N_PER_CM3] if math.isfinite(a) and math.isfinite(b) else None
             for t, (a, b) in intervals.items()
         },
+        "notes": list(notes),
     }
-    notes = "Fourier law fitted by terradyn to plate-intrusion data"
+    nulled = []
+    provenance = _json_ready(provenance, "", nulled)
+    if nulled:  # a safety net: every None above has its note; anything else is listed here
+        provenance["notes"].append(f"values not finite, written as null: {nulled}")
+    text = "Fourier law fitted by terradyn to plate-intrusion data"
     if synthetic:
-        notes += "; the data are SYNTHETIC (virtual experiments), not a measured medium"
+        text += "; the data are SYNTHETIC (virtual experiments), not a measured medium"
     material = Material(
         name=name,
         law=law,
         citation="fitted with terradyn.fitting.fit_law (method of Kerimoglu et al., "
         "arXiv 2412.05801; Fourier form of Li, Zhang and Goldman 2013)",
-        notes=notes,
+        notes=text,
         provenance=provenance,
         cohesive_offset=material_cohesive_offset,
     )
@@ -424,4 +677,8 @@ def fit_law(
         cohesive_offset=cohesive_offset_estimate,
         cohesive_offset_error=cohesive_offset_error,
         cohesive_offset_interval=cohesive_offset_interval,
+        cohesive_offset_rule=rule,
+        cohesive_offset_reason=reason,
+        bootstrap_method=method,
+        notes=tuple(provenance["notes"]),
     )

@@ -33,13 +33,18 @@ class LineFit:
     count: int
 
 
-def fit_line(x, y):
+def fit_line(x, y, *, intercept="fit"):
     """Fit a straight line to each column of ``y`` against ``x``.
 
     Parameters
     ----------
     x : array_like, shape (k,)
     y : array_like, shape (k,) or (k, m)
+    intercept : {"fit", "zero"}
+        ``"fit"``: ``y = slope x + intercept`` (default); ``"zero"``: a line
+        through the origin, ``y = slope x`` (intercept 0, its error NaN,
+        ``slope_error`` from ``RSS / (k - 1)``, ``r_squared`` about the mean
+        of ``y`` so that it compares with the free line's).
 
     Returns
     -------
@@ -49,18 +54,25 @@ def fit_line(x, y):
     Raises
     ------
     ValueError
-        For fewer than 2 points or all ``x`` equal.
+        For fewer than 2 points (1 through the origin), all ``x`` equal
+        (all zero through the origin), or an unknown ``intercept``.
 
     Examples
     --------
     >>> fit = fit_line([0.0, 1.0, 2.0], [1.0, 3.0, 5.0])
     >>> float(fit.slope[0]), float(fit.intercept[0]), float(fit.r_squared[0])
     (2.0, 1.0, 1.0)
+    >>> float(fit_line([1.0, 2.0], [2.0, 4.0], intercept="zero").slope[0])
+    2.0
     """
+    if intercept not in ("fit", "zero"):
+        raise ValueError(f"intercept: expected 'fit' or 'zero', got {intercept!r}")
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
     y = y[:, None] if y.ndim == 1 else y
     count = x.size
+    if intercept == "zero":
+        return _line_through_origin(x, y)
     if count < 2 or y.shape[0] != count:
         raise ValueError(f"x, y: expected at least 2 matching points, got {count} and {y.shape}")
     x_mean = x.mean()
@@ -80,3 +92,22 @@ def fit_line(x, y):
         intercept_error = np.sqrt(variance * (1.0 / count + x_mean**2 / sxx))
         r_squared = np.where(tss > 0, 1.0 - rss / np.where(tss > 0, tss, 1.0), np.nan)
     return LineFit(slope, intercept, slope_error, intercept_error, r_squared, count)
+
+
+def _line_through_origin(x, y):
+    count = x.size
+    if count < 1 or y.shape[0] != count:
+        raise ValueError(f"x, y: expected at least 1 matching point, got {count} and {y.shape}")
+    sxx = float(x @ x)
+    if sxx == 0:
+        raise ValueError("x: all points at x = 0; a line through the origin cannot be fitted")
+    slope = x @ y / sxx
+    residual = y - slope * x[:, None]
+    rss = np.sum(residual**2, axis=0)
+    tss = np.sum((y - y.mean(axis=0)) ** 2, axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        variance = rss / (count - 1) if count > 1 else np.full_like(rss, np.nan)
+        slope_error = np.sqrt(variance / sxx)
+        r_squared = np.where(tss > 0, 1.0 - rss / np.where(tss > 0, tss, 1.0), np.nan)
+    zeros = np.zeros_like(slope)
+    return LineFit(slope, zeros, slope_error, np.full_like(slope, np.nan), r_squared, count)

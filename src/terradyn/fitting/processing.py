@@ -33,11 +33,13 @@ import numpy as np
 
 from terradyn.experiments.dataset import ExperimentDataset, grid_key
 from terradyn.fitting.lines import fit_line
-from terradyn.fitting.table import QUANTITIES, AlphaTable
+from terradyn.fitting.table import QUANTITIES, AlphaTable, TrialUse
 
 __all__ = [
     "DEFAULT_DEPTH_WINDOW",
+    "DEFAULT_MIN_DEPTH_SPAN",
     "DEFAULT_STEADY_FRACTION",
+    "INTERCEPTS",
     "MIN_SAMPLES",
     "alpha_table",
     "plate_stress",
@@ -49,25 +51,39 @@ DEFAULT_DEPTH_WINDOW = (0.03, 0.12)
 DEFAULT_STEADY_FRACTION = 0.5
 #: fewest samples a trial needs inside its depth window
 MIN_SAMPLES = 10
+#: least depth a trial's samples inside its window must cover [m] (issue 10: 120
+#: samples over 0.35 cm gave alpha_x = -1.09 N/cm^3)
+DEFAULT_MIN_DEPTH_SPAN = 0.01
+#: the line fits of stress against depth: with an intercept, or through the origin
+INTERCEPTS = ("fit", "zero")
 
 
 def _coordinate(trial):
-    """Depth for intrusions, travel for drags [m]."""
+    """Depth for intrusions and extractions, travel for drags [m]."""
     return trial.travel() if trial.is_drag else trial.depths()
 
 
 def _rod_force(data, trial, coordinate):
     rods = data.rods_for(trial)
     if not rods:
-        raise ValueError(f"trial {trial.trial_id!r}: no rod-only run at its beta, gamma")
+        raise ValueError(
+            f"trial {trial.trial_id!r}: no rod-only run at its beta, gamma; for data without "
+            "rod runs, fit with subtract_rod=False (CLI: --no-rod)"
+        )
     forces = []
     for rod in rods:
         along = _coordinate(rod)
+        force = rod.force
+        # an extraction (gamma < 0) moves up: its depth decreases along the run
+        rising = rod.intrusion_angle < 0 and not rod.is_drag
+        if rising:
+            along, force = along[::-1], force[::-1]
         if np.any(np.diff(along) <= 0):
             what = "travel" if trial.is_drag else "depth"
-            raise ValueError(f"rod-only run {rod.trial_id!r}: its {what} does not increase")
+            trend = "decrease" if rising else "increase"
+            raise ValueError(f"rod-only run {rod.trial_id!r}: its {what} does not {trend}")
         inside = (coordinate >= along[0]) & (coordinate <= along[-1])
-        force = np.stack([np.interp(coordinate, along, rod.force[:, i]) for i in (0, 1)], -1)
+        force = np.stack([np.interp(coordinate, along, force[:, i]) for i in (0, 1)], -1)
         forces.append(np.where(inside[:, None], force, np.nan))
     return np.mean(forces, axis=0), rods
 
@@ -81,13 +97,13 @@ def plate_stress(data, trial, *, subtract_rod=True):
     trial : Trial or str
         A plate trial (or its id).
     subtract_rod : bool
-        Subtract the interpolated rod-only force (the study's step; turn off
-        only to see what it changes).
+        Subtract the interpolated rod-only force (the study's step; False for
+        data without rod-only runs, CLI ``--no-rod``).
 
     Returns
     -------
     coordinate : numpy.ndarray, shape (k,)
-        Centre depth (intrusions) or travel (drags) [m].
+        Centre depth (intrusions, extractions) or travel (drags) [m].
     stress : numpy.ndarray, shape (k, 2)
         ``(F - F_rod) / A`` as (x, z) components [Pa]; NaN where the rod-only
         run does not reach.
@@ -108,15 +124,34 @@ def _window(trial, depth_window):
     return window
 
 
-def _intrusion_line(data, trial, depth_window, subtract_rod):
+def _cell_text(trial):
+    text = (
+        f"beta = {np.degrees(trial.attack_angle):g} deg, gamma = "
+        f"{np.degrees(trial.intrusion_angle):g} deg"
+    )
+    if trial.drag_depth is not None:
+        text += f", drag depth {trial.drag_depth * 100:g} cm"
+    return text
+
+
+def _intrusion_line(data, trial, depth_window, subtract_rod, min_depth_span, intercept):
+    """The trial's line fit, or a string saying why its window is refused."""
     depth, stress = plate_stress(data, trial, subtract_rod=subtract_rod)
     low, high = _window(trial, depth_window)
     inside = (depth >= low) & (depth <= high)
-    if np.count_nonzero(inside) < MIN_SAMPLES:
-        raise ValueError(
-            f"trial {trial.trial_id!r}: {np.count_nonzero(inside)} samples between depths "
+    count = int(np.count_nonzero(inside))
+    if count < MIN_SAMPLES:
+        return (
+            f"trial {trial.trial_id!r}: {count} samples between depths "
             f"{low * 100:g} and {high * 100:g} cm, need at least {MIN_SAMPLES} "
             "(check start_depth, speed and the depth window)"
+        )
+    span = float(np.ptp(depth[inside]))
+    if span < min_depth_span:
+        return (
+            f"trial {trial.trial_id!r}: its {count} samples between depths {low * 100:g} and "
+            f"{high * 100:g} cm cover {span * 100:.3g} cm of depth, need at least "
+            f"{min_depth_span * 100:g} cm (min_depth_span; CLI --min-depth-span-cm)"
         )
     if np.isnan(stress[inside]).any():
         names = [r.trial_id for r in data.rods_for(trial)]
@@ -125,7 +160,7 @@ def _intrusion_line(data, trial, depth_window, subtract_rod):
             f"{low * 100:g}..{high * 100:g} cm"
         )
     # alpha_x is drag: -Fx per unit area and depth
-    return fit_line(depth[inside], stress[inside] * np.array([-1.0, 1.0]))
+    return fit_line(depth[inside], stress[inside] * np.array([-1.0, 1.0]), intercept=intercept)
 
 
 def _steady_stress(data, trial, steady_fraction, subtract_rod):
@@ -147,6 +182,8 @@ def alpha_table(
     depth_window=DEFAULT_DEPTH_WINDOW,
     steady_fraction=DEFAULT_STEADY_FRACTION,
     subtract_rod=True,
+    min_depth_span=DEFAULT_MIN_DEPTH_SPAN,
+    intercept="fit",
 ):
     """Slopes ``alpha_x``, ``alpha_z`` per (beta, gamma) from plate trials.
 
@@ -161,20 +198,33 @@ def alpha_table(
     steady_fraction : float
         Part of each horizontal drag, at its end, averaged as steady state.
     subtract_rod : bool
-        Subtract the rod-only runs (default; False only for diagnostics).
+        Subtract the rod-only runs (default).  False for data that have no
+        rod-only run (CLI ``--no-rod``); the table's metadata records it.
+    min_depth_span : float
+        Least depth [m] that a trial's samples inside its window must cover
+        (default 1 cm).  A trial with fewer than :data:`MIN_SAMPLES` samples or
+        a smaller span is refused, not fitted: it is left out and listed with
+        the reason in ``table.refused`` (a cell whose trials are all refused
+        is left out of the table, ``table.refused_cells``).
+    intercept : {"fit", "zero"}
+        Lines of stress against depth with an intercept (default; the
+        intercepts estimate the cohesive offset), or through the origin
+        (``stress = slope * depth``; the table then has no intercepts).
 
     Returns
     -------
     AlphaTable
-        One cell per (beta, gamma), cells ordered by gamma then beta.
+        One cell per (beta, gamma), cells ordered by gamma then beta;
+        ``table.ledger`` says for every trial of ``data`` how it was used
+        (:meth:`AlphaTable.accounting`).
 
     Raises
     ------
     ValueError
-        Naming the trial: too few samples in the window, rod-only runs that
-        do not cover it, a drag repeat with fewer than two drag depths, two
-        plate trials with the same (beta, gamma, drag depth) and repeat (both
-        ids named).
+        Naming the trial: rod-only runs that do not cover the window, a drag
+        repeat with fewer than two drag depths, two plate trials with the
+        same (beta, gamma, drag depth) and repeat (both ids named), every
+        trial refused (the reasons listed).
     """
     if not isinstance(data, ExperimentDataset):
         raise TypeError(f"data: expected an ExperimentDataset, got {type(data).__name__}")
@@ -186,10 +236,18 @@ def alpha_table(
     steady_fraction = float(steady_fraction)
     if not 0 < steady_fraction <= 1:
         raise ValueError(f"steady_fraction: expected a value in (0, 1], got {steady_fraction}")
+    min_depth_span = float(min_depth_span)
+    if not (np.isfinite(min_depth_span) and min_depth_span >= 0):
+        raise ValueError(f"min_depth_span: expected a depth >= 0 [m], got {min_depth_span}")
+    if intercept not in INTERCEPTS:
+        raise ValueError(f"intercept: expected one of {list(INTERCEPTS)}, got {intercept!r}")
+    subtract_rod = bool(subtract_rod)
     units = {}  # cell key (beta, gamma) -> {repeat: LineFit}
     angles = {}  # cell key -> (beta, gamma) [rad] of its first trial
     drags = {}  # (cell key, repeat) -> [(depth, stress, trial)]
     seen = {}  # (cell key, repeat, drag depth key) -> trial id
+    ledger = {}  # trial id -> TrialUse
+    refused_in = {}  # cell key -> [reason]
     for trial in data.plates():
         # cells keyed as the rod pairing keys them (grid_key: angles rounded to 1e-9 rad)
         beta_key, gamma_key, depth_key = grid_key(
@@ -210,44 +268,92 @@ def alpha_table(
         if trial.is_drag:
             stress = _steady_stress(data, trial, steady_fraction, subtract_rod)
             drags.setdefault((cell, trial.repeat), []).append((trial.drag_depth, stress, trial))
-        else:
-            line = _intrusion_line(data, trial, (low, high), subtract_rod)
-            units.setdefault(cell, {})[trial.repeat] = line
+            continue
+        line = _intrusion_line(
+            data, trial, (low, high), subtract_rod, min_depth_span, intercept
+        )
+        if isinstance(line, str):
+            ledger[trial.trial_id] = TrialUse(trial.trial_id, "plate", "refused", line)
+            refused_in.setdefault(cell, []).append(line)
+            continue
+        units.setdefault(cell, {})[trial.repeat] = line
+        ledger[trial.trial_id] = TrialUse(
+            trial.trial_id, "plate", "used", f"one slope at {_cell_text(trial)}, "
+            f"repeat {trial.repeat}"
+        )  # fmt: skip
     for (cell, repeat), points in drags.items():
         depths = np.array([p[0] for p in points])
+        names = [p[2].trial_id for p in points]
         if np.unique(depths).size < 2:
-            names = [p[2].trial_id for p in points]
             raise ValueError(
                 f"horizontal drag repeat {repeat} at beta = {np.degrees(angles[cell][0]):g} deg: "
                 f"trials {names} cover fewer than two drag depths"
             )
-        units.setdefault(cell, {})[repeat] = fit_line(depths, np.array([p[1] for p in points]))
-    if not units:
+        units.setdefault(cell, {})[repeat] = fit_line(
+            depths, np.array([p[1] for p in points]), intercept=intercept
+        )
+        for depth, _, trial in points:
+            ledger[trial.trial_id] = TrialUse(
+                trial.trial_id, "plate", "grouped",
+                f"horizontal drag at {depth * 100:g} cm: its steady stress is one of the "
+                f"{len(points)} points of the line of repeat {repeat} at beta = "
+                f"{np.degrees(trial.attack_angle):g} deg, gamma = 0 ({', '.join(names)})",
+            )  # fmt: skip
+    for rod in data.rods():
+        served = [t.trial_id for t in data.plates() if t.key == rod.key]
+        if not subtract_rod:
+            status, reason = "not used", "rod-only run: not subtracted (subtract_rod=False)"
+        elif served:
+            status = "subtracted"
+            reason = (
+                f"rod-only run: subtracted from the {len(served)} plate trial(s) at "
+                f"{_cell_text(rod)}; not a trial of the fit"
+            )
+        else:
+            status, reason = "not used", "rod-only run: no plate trial at its beta, gamma"
+        ledger[rod.trial_id] = TrialUse(rod.trial_id, "rod-only", status, reason)
+    if not data.plates():
         raise ValueError("data: the dataset has no plate trials")
+    if not units:
+        reasons = "; ".join(entry.reason for entry in ledger.values() if entry.status == "refused")
+        raise ValueError(f"data: every plate trial was refused: {reasons}")
+    refused_cells = tuple(
+        (angles[c][0], angles[c][1], "; ".join(reasons))
+        for c, reasons in refused_in.items()
+        if c not in units
+    )
     cells = sorted(units, key=lambda c: (c[1], c[0]))
     width = max(len(units[c]) for c in cells)
-    repeats = {name: np.full((len(cells), width), np.nan) for name in QUANTITIES}
+    names = [n for n in QUANTITIES if intercept == "fit" or not n.startswith("intercept")]
+    repeats = {name: np.full((len(cells), width), np.nan) for name in names}
     for i, cell in enumerate(cells):
         for j, repeat in enumerate(sorted(units[cell])):
             line = units[cell][repeat]
             repeats["alpha_x"][i, j], repeats["alpha_z"][i, j] = line.slope
-            repeats["intercept_x"][i, j], repeats["intercept_z"][i, j] = line.intercept
             repeats["r_squared_x"][i, j], repeats["r_squared_z"][i, j] = line.r_squared
-            errors = (line.slope_error, line.intercept_error)
-            for prefix, error in zip(("alpha", "intercept"), errors, strict=True):
-                repeats[f"{prefix}_x_standard_error"][i, j] = error[0]
-                repeats[f"{prefix}_z_standard_error"][i, j] = error[1]
+            repeats["alpha_x_standard_error"][i, j] = line.slope_error[0]
+            repeats["alpha_z_standard_error"][i, j] = line.slope_error[1]
+            if intercept == "fit":
+                repeats["intercept_x"][i, j], repeats["intercept_z"][i, j] = line.intercept
+                repeats["intercept_x_standard_error"][i, j] = line.intercept_error[0]
+                repeats["intercept_z_standard_error"][i, j] = line.intercept_error[1]
     metadata = {
         "data_sha256": data.sha256,
         "source": data.source or "in-memory dataset",
         "synthetic": "true" if data.synthetic else "false",
         "depth_window_cm": f"{low * 100:g}..{high * 100:g}",
+        "min_depth_span_cm": f"{min_depth_span * 100:g}",
         "steady_fraction": f"{steady_fraction:g}",
         "rod_subtracted": "true" if subtract_rod else "false",
+        "intercept": intercept,
+        "trials_written": str(len(data.trials)),
+        "trials_refused": str(sum(e.status == "refused" for e in ledger.values())),
     }
     return AlphaTable(
         np.array([angles[c][0] for c in cells]),
         np.array([angles[c][1] for c in cells]),
         repeats,
         metadata,
+        ledger=tuple(ledger[t.trial_id] for t in data.trials if t.trial_id in ledger),
+        refused_cells=refused_cells,
     )

@@ -24,7 +24,35 @@ import numpy as np
 
 from terradyn.io.alpha_table import QUANTITIES, read_alpha_columns, write_alpha_table
 
-__all__ = ["QUANTITIES", "AlphaTable", "read_alpha_table", "write_alpha_table"]
+__all__ = ["QUANTITIES", "AlphaTable", "TrialUse", "read_alpha_table", "write_alpha_table"]
+
+#: how a trial of the dataset was used by :func:`terradyn.fitting.alpha_table`
+STATUSES = ("used", "grouped", "subtracted", "not used", "refused")
+
+
+@dataclass(frozen=True)
+class TrialUse:
+    """How one trial of a dataset entered (or did not enter) an alpha table.
+
+    Attributes
+    ----------
+    trial_id, kind : str
+    status : str
+        ``"used"`` (one slope), ``"grouped"`` (a horizontal drag: one point of
+        its repeat's line through the drag depths), ``"subtracted"`` (a
+        rod-only run), ``"not used"`` or ``"refused"`` (see ``reason``).
+    reason : str
+        One line saying why.
+    """
+
+    trial_id: str
+    kind: str
+    status: str
+    reason: str
+
+    def __post_init__(self):
+        if self.status not in STATUSES:
+            raise ValueError(f"status: expected one of {list(STATUSES)}, got {self.status!r}")
 
 
 def _readonly(values, ndim):
@@ -61,12 +89,20 @@ class AlphaTable:
         Only ``alpha_x`` and ``alpha_z`` are required.
     metadata : Mapping
         Where the table comes from (``data_sha256``, the depth window, ...).
+    ledger : tuple of TrialUse
+        How every trial of the dataset was used (empty for a table read from
+        CSV or made by hand); :meth:`accounting` explains it line by line.
+    refused_cells : tuple of (float, float, str)
+        ``(beta, gamma, reason)`` [rad] of cells left out because all their
+        trials were refused.
     """
 
     attack_angle: np.ndarray
     intrusion_angle: np.ndarray
     repeats: Mapping = field(repr=False)
     metadata: Mapping = field(default_factory=dict)
+    ledger: tuple = field(default=(), repr=False)
+    refused_cells: tuple = field(default=(), repr=False)
 
     def __post_init__(self):
         beta = _readonly(self.attack_angle, 1)
@@ -108,6 +144,13 @@ class AlphaTable:
         object.__setattr__(self, "intrusion_angle", gamma)
         object.__setattr__(self, "repeats", MappingProxyType(repeats))
         object.__setattr__(self, "metadata", MappingProxyType(dict(self.metadata)))
+        ledger = tuple(self.ledger)
+        for index, entry in enumerate(ledger):
+            if not isinstance(entry, TrialUse):
+                raise TypeError(f"ledger[{index}]: expected a TrialUse, got {entry!r}")
+        object.__setattr__(self, "ledger", ledger)
+        cells = tuple((float(b), float(g), str(r)) for b, g, r in self.refused_cells)
+        object.__setattr__(self, "refused_cells", cells)
 
     def __len__(self):
         return self.attack_angle.size
@@ -158,6 +201,59 @@ class AlphaTable:
     def intercept_z(self):
         """Mean intercept of ``Fz/A`` against depth (cohesive offset) [Pa]."""
         return self.mean("intercept_z")
+
+    @property
+    def refused(self):
+        """The refused trials, tuple of :class:`TrialUse` (each with its reason)."""
+        return tuple(entry for entry in self.ledger if entry.status == "refused")
+
+    def accounting(self):
+        """The trials written versus the trials of the fit, explained line by line.
+
+        Returns
+        -------
+        list of str
+            Empty for a table without a ledger (read from CSV, made by hand).
+            The counts add up: plate trials written = used + drags grouped +
+            refused (+ not used); trials of the fit = used + drag lines.
+        """
+        if not self.ledger:
+            return []
+        count = {s: [e for e in self.ledger if e.status == s] for s in STATUSES}
+        plates = [e for e in self.ledger if e.kind == "plate"]
+        rods = [e for e in self.ledger if e.kind == "rod-only"]
+        fitted = int(self.trial_count.sum())
+        grouped = len(count["grouped"])
+        lines_of_drags = fitted - len(count["used"])
+        lines = [
+            f"trials written: {len(self.ledger)} ({len(plates)} plate trials, {len(rods)} "
+            "rod-only runs)",
+            f"- {len(count['subtracted'])} rod-only runs subtracted from the plate trials of "
+            "their cell, not counted as trials",
+        ]
+        unused_rods = [e for e in rods if e.status == "not used"]
+        if unused_rods:
+            lines.append(f"- {len(unused_rods)} rod-only runs not used: {unused_rods[0].reason}")
+        lines.append(
+            f"- {grouped} horizontal-drag trials (gamma = 0) grouped into {lines_of_drags} "
+            "lines (one line per repeat through its drag depths, one trial of the fit each)"
+        )
+        intrusions = len(count["used"]) + len(count["refused"])
+        lines.append(
+            f"- {intrusions} intrusion trials: {len(count['used'])} used (one slope each), "
+            f"{len(count['refused'])} refused"
+        )
+        lines += [f"  - refused: {e.reason}" for e in count["refused"]]
+        for beta, gamma, _ in self.refused_cells:
+            lines.append(
+                f"  - cell beta = {np.degrees(beta):g} deg, gamma = {np.degrees(gamma):g} deg "
+                "left out: all its trials refused"
+            )
+        lines.append(
+            f"trials of the fit: {len(count['used'])} + {lines_of_drags} = {fitted} "
+            f"in {len(self)} cells"
+        )
+        return lines
 
     def save(self, path):
         """Write as CSV, atomically; see :func:`write_alpha_table`."""
