@@ -154,7 +154,7 @@ def test_missing_trial_file(tmp_path):
 def test_angle_out_of_range(tmp_path):
     manifest = MANIFEST.replace("plate,30,90", "plate,30,120")
     refused(
-        write_folder(tmp_path / "d", manifest=manifest), "manifest.csv", 3, r"outside \[0, 90\]"
+        write_folder(tmp_path / "d", manifest=manifest), "manifest.csv", 3, r"outside \[-90, 90\]"
     )
 
 

@@ -254,7 +254,7 @@ MANIFEST = {
     ),
     "gamma range": (
         _manifest(plate=PLATE_ROW.replace(",90,", ",100,")), 3,
-        r"column 'gamma_deg': 100 is outside \[0, 90\]",
+        r"column 'gamma_deg': 100 is outside \[-90, 90\]",
     ),
     "repeat not an integer": (
         _manifest(plate=PLATE_ROW[:-1] + "1.5"), 3,

@@ -250,3 +250,81 @@ def test_alpha_table_through_the_origin_has_no_intercepts_and_no_offset():
     assert "lines through the origin" in fit.material.provenance["cohesive_offset_decision"]
     with pytest.raises(ValueError, match=r"intercept: expected one of \['fit', 'zero'\]"):
         td.fitting.alpha_table(data, intercept="origin")
+
+
+# ------------------------------------------------------------ the CLI
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("trust") / "plates"
+    from terradyn.cli.main import main
+
+    assert main(["simulate-experiment", "demo-powder", "-o", str(folder),
+                 "--attack-angles-deg=-45,0,45", "--intrusion-angles-deg=0,45,90",
+                 "--output-rate-hz", "25", "--seed", "1"]) == 0  # fmt: skip
+    return folder
+
+
+def test_cli_report_explains_written_versus_used(small, tmp_path, capsys):
+    from terradyn.cli.main import main
+
+    capsys.readouterr()
+    law, report = tmp_path / "law.json", tmp_path / "report"
+    assert main(["fit", str(small), "-o", str(law), "--report", str(report), "--terms",
+                 "li2013", "--bootstrap", "30"]) == 0  # fmt: skip
+    out = capsys.readouterr().out
+    summary = (report / "fit_summary.txt").read_text()
+    for text in (out, summary):
+        assert "trials written: 60 (45 plate trials, 15 rod-only runs)" in text
+        assert "- 27 horizontal-drag trials (gamma = 0) grouped into 9 lines" in text
+        assert "- 18 intrusion trials: 18 used (one slope each), 0 refused" in text
+        assert "trials of the fit: 18 + 9 = 27 in 9 cells" in text
+        assert "cohesive offset decision: auto:" in text
+    rows = (report / "trials.csv").read_text().splitlines()
+    assert rows[0] == "trial_id,kind,status,reason" and len(rows) == 1 + 60
+    statuses = [row.split(",")[2] for row in rows[1:]]
+    assert statuses.count("subtracted") + statuses.count("grouped") + statuses.count("used") == 60
+    assert _no_nan_json(report / "provenance.json")["trials"] == 27
+
+
+def test_cli_options_of_the_fit(small, tmp_path, capsys):
+    from terradyn.cli.main import main
+
+    law = tmp_path / "law.json"
+    base = ["fit", str(small), "-o", str(law), "--terms", "li2013", "--bootstrap", "20"]
+    assert main([*base, "--cohesive-offset", "zero", "--bootstrap-method", "residuals"]) == 0
+    provenance = _no_nan_json(law)["provenance"]
+    assert provenance["cohesive_offset_rule"] == "zero"
+    assert provenance["cohesive_offset_in_material_Pa"] == 0.0
+    assert provenance["bootstrap"]["method"] == "residuals"
+    assert main([*base, "--intercept", "zero"]) == 0
+    provenance = _no_nan_json(law)["provenance"]
+    assert provenance["line_intercept"] == "zero"
+    assert provenance["cohesive_offset_Pa"] is None
+    # a minimum span larger than every window (3..12 cm) refuses every trial: one line, exit 2
+    pushes = tmp_path / "pushes"
+    assert main(["simulate-experiment", "demo-powder", "-o", str(pushes),
+                 "--attack-angles-deg", "0", "--intrusion-angles-deg", "45,90",
+                 "--output-rate-hz", "25"]) == 0  # fmt: skip
+    capsys.readouterr()
+    none = tmp_path / "none.json"
+    assert main(["fit", str(pushes), "-o", str(none), "--min-depth-span-cm", "10"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "every plate trial was refused" in err[0], err
+    assert "need at least 10 cm" in err[0] and not none.exists()
+
+
+def test_cli_one_term_one_cell_writes_json_without_nan(tmp_path):
+    from terradyn.cli.main import main
+
+    folder = tmp_path / "one"
+    assert main(["simulate-experiment", "demo-powder", "-o", str(folder),
+                 "--attack-angles-deg", "0", "--intrusion-angles-deg", "90",
+                 "--output-rate-hz", "25"]) == 0  # fmt: skip
+    law = tmp_path / "law.json"
+    assert main(["fit", str(folder), "-o", str(law), "--terms", "A[0,0]",
+                 "--bootstrap", "0"]) == 0  # fmt: skip
+    provenance = _no_nan_json(law)["provenance"]
+    assert provenance["standard_errors_N_cm3"]["A[0,0]"] is None
+    assert any("no residual degrees of freedom" in note for note in provenance["notes"])

@@ -51,7 +51,8 @@ class Trial:
     kind : str
         ``"plate"`` or ``"rod-only"``.
     attack_angle, intrusion_angle : float
-        ``beta`` in (-pi/2, pi/2] and ``gamma`` in [0, pi/2] [rad].
+        ``beta`` in (-pi/2, pi/2] and ``gamma`` in [-pi/2, pi/2] [rad]
+        (``gamma < 0``: an extraction, the plate moving up; its depth decreases).
     speed : float
         Speed of the robot arm along the motion [m/s].
     repeat : int
@@ -64,7 +65,7 @@ class Trial:
         Plate size [m]; NaN for rod-only runs.
     start_depth : float
         Depth of the plate centre at ``time = 0`` [m] (negative: above the
-        surface); intrusions only.
+        surface); intrusions and extractions only.
     drag_depth : float or None
         Depth of a horizontal drag (``gamma = 0``) [m]; None otherwise.
     depth_window : tuple of float or None

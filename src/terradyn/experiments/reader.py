@@ -5,6 +5,13 @@ The format is described in ``docs/experiments.md``.  Every refusal raises
 ``<file>:<line>:``.  Rows of a trial file with a missing value (an empty field
 or ``nan``) are dropped with a :class:`DroppedRowsWarning` that lists their
 line numbers (``nan="drop"``, the default), or refused (``nan="refuse"``).
+
+A dataset stays in its folder: the manifest and every ``file`` it names must
+resolve (symlinks followed, :meth:`pathlib.Path.resolve`) inside the dataset
+folder.  Absolute paths, ``..`` and symlinks that lead out are refused naming
+the manifest line, before anything outside is opened, so no error can quote a
+foreign file.  Duplicates are found on the resolved paths (``./b.csv`` and
+``b.csv`` are the same file: refused as a duplicate).
 """
 
 from __future__ import annotations
@@ -123,10 +130,17 @@ def _number(path, line, text, column, *, optional=False):
     return value
 
 
-def _read_manifest(folder):
+def _inside(root, path):
+    """True when ``path`` resolves (symlinks followed) inside the folder ``root`` (resolved)."""
+    return path.resolve().is_relative_to(root)
+
+
+def _read_manifest(folder, root, require_rods):
     path = folder / MANIFEST_NAME
     if not path.is_file():
         raise FileNotFoundError(f"{folder}: no {MANIFEST_NAME} (the dataset's manifest)")
+    if not _inside(root, path):
+        _fail(path, None, "a symlink that resolves outside the dataset folder; refused")
     metadata, rows = _numbered_rows(path)
     if not rows:
         _fail(path, None, "empty manifest; expected a header line")
@@ -171,12 +185,28 @@ def _read_manifest(folder):
         file_name = text("file")
         if not file_name:
             _fail(path, line, "column 'file': missing value")
+        if Path(file_name).is_absolute():
+            _fail(
+                path, line,
+                f"column 'file': {file_name!r} is an absolute path; expected a path relative "
+                "to the dataset folder, inside it",
+            )  # fmt: skip
+        resolved = (folder / file_name).resolve()
+        if not resolved.is_relative_to(root):
+            _fail(
+                path, line,
+                f"column 'file': {file_name!r} resolves outside the dataset folder ('..' or a "
+                "symlink); a dataset's files must stay inside its folder",
+            )  # fmt: skip
         beta = _number(path, line, text("beta_deg"), "beta_deg")
         gamma = _number(path, line, text("gamma_deg"), "gamma_deg")
         if not -90.0 < beta <= 90.0:
             _fail(path, line, f"column 'beta_deg': {beta:g} is outside (-90, 90]")
-        if not 0.0 <= gamma <= 90.0:
-            _fail(path, line, f"column 'gamma_deg': {gamma:g} is outside [0, 90]")
+        if not -90.0 <= gamma <= 90.0:
+            _fail(
+                path, line,
+                f"column 'gamma_deg': {gamma:g} is outside [-90, 90] (negative: extraction)",
+            )  # fmt: skip
         repeat = _number(path, line, text("repeat"), "repeat")
         if repeat != int(repeat):
             _fail(path, line, f"column 'repeat': expected an integer, got {text('repeat')!r}")
@@ -209,6 +239,7 @@ def _read_manifest(folder):
                 "line": line,
                 "trial_id": trial_id,
                 "file": file_name,
+                "resolved": resolved,
                 "kind": kind,
                 "attack_angle": math.radians(beta),
                 "intrusion_angle": math.radians(gamma),
@@ -223,21 +254,30 @@ def _read_manifest(folder):
         )
     if not entries:
         _fail(path, None, "the manifest lists no trials")
-    _check_unique(path, entries)
+    _check_unique(path, entries, require_rods)
     return path, metadata, entries
 
 
-def _check_unique(path, entries):
+def _check_unique(path, entries, require_rods=True):
     seen_ids, seen_files, seen_trials = {}, {}, {}
     for entry in entries:
         line = entry["line"]
-        for seen, value, what in (
-            (seen_ids, entry["trial_id"], "trial_id"),
-            (seen_files, entry["file"], "file"),
-        ):
-            if value in seen:
-                _fail(path, line, f"duplicate {what} {value!r} (first at line {seen[value]})")
-            seen[value] = line
+        if entry["trial_id"] in seen_ids:
+            _fail(
+                path, line,
+                f"duplicate trial_id {entry['trial_id']!r} (first at line "
+                f"{seen_ids[entry['trial_id']]})",
+            )  # fmt: skip
+        seen_ids[entry["trial_id"]] = line
+        # the same file however it is written ('./b.csv', 'b.csv', a symlink to it)
+        if entry["resolved"] in seen_files:
+            first_line, first_name = seen_files[entry["resolved"]]
+            same = "" if first_name == entry["file"] else f", the same file as {first_name!r}"
+            _fail(
+                path, line,
+                f"duplicate file {entry['file']!r} (first at line {first_line}{same})",
+            )  # fmt: skip
+        seen_files[entry["resolved"]] = (line, entry["file"])
         key = (entry["kind"], entry["repeat"], *_entry_key(entry))
         if key in seen_trials:
             _fail(
@@ -248,13 +288,14 @@ def _check_unique(path, entries):
             )
         seen_trials[key] = line
     rod_keys = {_entry_key(e) for e in entries if e["kind"] == "rod-only"}
-    for entry in entries:
+    for entry in entries if require_rods else ():
         if entry["kind"] == "plate" and _entry_key(entry) not in rod_keys:
             _fail(
                 path,
                 entry["line"],
                 f"plate trial {entry['trial_id']!r} has no rod-only run at the same beta_deg, "
-                "gamma_deg (and drag depth)",
+                "gamma_deg (and drag depth); for data without rod runs read with "
+                "require_rods=False and fit with subtract_rod=False (CLI: --no-rod)",
             )
 
 
@@ -406,7 +447,7 @@ def _read_trial_file(path, *, nan):
     return time, force, values.get("depth"), dropped
 
 
-def read(folder, *, nan="drop"):
+def read(folder, *, nan="drop", require_rods=True):
     """Read a plate-experiment dataset folder.
 
     Parameters
@@ -417,6 +458,10 @@ def read(folder, *, nan="drop"):
         Rows of a trial file with a missing value (empty field or ``nan``):
         drop them with a :class:`DroppedRowsWarning` listing their lines
         (default, the lines are kept in ``Trial.dropped_lines``), or refuse.
+    require_rods : bool
+        Refuse a plate trial without a rod-only run at its beta, gamma (and
+        drag depth), default; False for data that have no rod runs (then fit
+        with ``alpha_table(..., subtract_rod=False)``, CLI ``--no-rod``).
 
     Returns
     -------
@@ -429,7 +474,8 @@ def read(folder, *, nan="drop"):
     ExperimentFileError
         ``<file>:<line>: ...`` for a missing column, non-numeric value,
         non-monotonic time, unknown unit, a plate trial without its rod-only
-        run, duplicate trials, and the other checks in ``docs/experiments.md``.
+        run, duplicate trials (files compared after resolving), a file outside
+        the folder, and the other checks in ``docs/experiments.md``.
     FileNotFoundError
         If the folder, manifest or a trial file does not exist.
     """
@@ -437,12 +483,13 @@ def read(folder, *, nan="drop"):
     folder = Path(folder)
     if not folder.is_dir():
         raise FileNotFoundError(f"dataset folder {folder} does not exist")
-    manifest_path, metadata, entries = _read_manifest(folder)
+    root = folder.resolve()
+    manifest_path, metadata, entries = _read_manifest(folder, root, bool(require_rods))
     digest = hashlib.sha256(manifest_path.read_bytes())
     trials = []
     for entry in entries:
         path = folder / entry["file"]
-        if not path.is_file():
+        if not entry.pop("resolved").is_file():
             _fail(manifest_path, entry["line"], f"trial file {entry['file']!r} does not exist")
         digest.update(entry["file"].encode())
         digest.update(path.read_bytes())

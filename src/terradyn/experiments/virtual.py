@@ -27,6 +27,10 @@ top of the law, and each optional:
   the bottom.
 * horizontal drags (``gamma = 0``) start at rest at their drag depth; their
   stress rises as ``1 - exp(-travel / 5 mm)`` to its steady state.
+* extractions (``gamma < 0``, the plate moving up along ``-gamma`` above the
+  horizontal) start with the plate's lowest point at ``final_depth`` and end
+  when it leaves the medium (or after ``max_travel``); the Li law is defined
+  for gamma in [-pi/2, pi/2] and gives them a negative ``alpha_z``.
 
 These effects are inventions for testing the processing, not a model of any
 real medium.  Every dataset made here says ``synthetic: true`` in its manifest.
@@ -69,7 +73,8 @@ class StudyProtocol:
     Parameters
     ----------
     attack_angles, intrusion_angles : tuple of float
-        Grid of beta in (-pi/2, pi/2] and gamma in [0, pi/2] [rad].
+        Grid of beta in (-pi/2, pi/2] and gamma in [-pi/2, pi/2] [rad]
+        (gamma < 0: extraction, gamma = 0: horizontal drags).
     plate_length, plate_width : float
         [m].
     speed : float
@@ -110,8 +115,8 @@ class StudyProtocol:
             if not -math.pi / 2 < beta <= math.pi / 2 + 1e-12:
                 raise ValueError(f"attack_angles: {beta} rad is outside (-pi/2, pi/2]")
         for gamma in self.intrusion_angles:
-            if not 0.0 <= gamma <= math.pi / 2 + 1e-12:
-                raise ValueError(f"intrusion_angles: {gamma} rad is outside [0, pi/2]")
+            if not -math.pi / 2 - 1e-12 <= gamma <= math.pi / 2 + 1e-12:
+                raise ValueError(f"intrusion_angles: {gamma} rad is outside [-pi/2, pi/2]")
         for name in ("plate_length", "plate_width", "speed", "drag_distance", "fill_depth",
                      "final_depth", "max_travel", "sensor_rate"):  # fmt: skip
             value = float(getattr(self, name))
@@ -254,15 +259,16 @@ def simulate_experiment(
             runs = [(depth, protocol.drag_distance / protocol.speed) for depth in
                     protocol.drag_depths]  # fmt: skip
         else:
-            travel = min((protocol.final_depth) / math.sin(gamma), protocol.max_travel)
+            # intrusions end with the lowest point at final_depth; extractions start there
+            travel = min(protocol.final_depth / abs(math.sin(gamma)), protocol.max_travel)
             runs = [(None, travel / protocol.speed)]
         for drag_depth, duration in runs:
             count = round(duration * protocol.sensor_rate) + 1
             time = np.arange(count) / protocol.sensor_rate
             travel = protocol.speed * time
             if drag_depth is None:
-                centre = -reach + travel * math.sin(gamma)
-                start_depth = -reach
+                start_depth = -reach if gamma > 0 else protocol.final_depth - reach
+                centre = start_depth + travel * math.sin(gamma)
                 ramp = np.ones_like(time)
             else:
                 centre = np.full_like(time, drag_depth)

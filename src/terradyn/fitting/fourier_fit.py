@@ -599,6 +599,11 @@ def fit_law(
         "depth_window_cm": table.metadata.get("depth_window_cm", ""),
         "min_depth_span_cm": table.metadata.get("min_depth_span_cm", ""),
         "rod_subtracted": table.metadata.get("rod_subtracted", ""),
+        "rod_subtraction": {
+            "true": "the rod-only runs interpolated onto each plate run and subtracted",
+            "false": "switched off explicitly (subtract_rod=False, CLI --no-rod): the forces "
+            "are those of plate and rod together",
+        }.get(table.metadata.get("rod_subtracted", ""), "not recorded"),
         "line_intercept": table.metadata.get("intercept", ""),
         "r_squared": _finite_or_none(r_squared),
         "r_squared_x": _finite_or_none(_r_squared(fits["x"][2], values["x"]))

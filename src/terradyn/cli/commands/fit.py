@@ -13,7 +13,12 @@ import numpy as np
 from terradyn import experiments, fitting, materials
 from terradyn.cli.lawarg import report_folder
 from terradyn.conventions import CM, N_PER_CM3
-from terradyn.fitting.processing import DEFAULT_DEPTH_WINDOW, DEFAULT_STEADY_FRACTION
+from terradyn.fitting.processing import (
+    DEFAULT_DEPTH_WINDOW,
+    DEFAULT_MIN_DEPTH_SPAN,
+    DEFAULT_STEADY_FRACTION,
+    INTERCEPTS,
+)
 
 
 def register(subparsers):
@@ -47,12 +52,45 @@ def register(subparsers):
         help="deepest centre depth",
     )
     parser.add_argument(
+        "--min-depth-span-cm",
+        type=float,
+        default=DEFAULT_MIN_DEPTH_SPAN / CM,
+        help="least depth a trial's samples in its window must cover; shorter windows are "
+        "refused and listed in the report",
+    )
+    parser.add_argument(
         "--steady-fraction",
         type=float,
         default=DEFAULT_STEADY_FRACTION,
         help="steady part of horizontal drags",
     )
     parser.add_argument("--bootstrap", type=int, default=1000, help="bootstrap resamples")
+    parser.add_argument(
+        "--bootstrap-method",
+        choices=fitting.BOOTSTRAP_METHODS,
+        default="auto",
+        help="resample whole trials within cells, or the residuals of the Fourier fit; auto: "
+        "residuals when a cell has one trial",
+    )
+    parser.add_argument(
+        "--cohesive-offset",
+        choices=fitting.COHESIVE_OFFSET_RULES,
+        default="auto",
+        help="what enters the saved law: auto = the estimate only when its interval excludes 0, "
+        "fit = the estimate whenever positive, zero = 0 (the estimate is reported in every case)",
+    )
+    parser.add_argument(
+        "--intercept",
+        choices=INTERCEPTS,
+        default="fit",
+        help="lines of stress against depth with an intercept, or through the origin (zero: "
+        "stress = slope * depth; no cohesive offset is estimated)",
+    )
+    parser.add_argument(
+        "--no-rod",
+        action="store_true",
+        help="the data have no rod-only runs: do not subtract any (recorded in the provenance)",
+    )
     parser.add_argument("--seed", type=int, default=0, help="bootstrap seed")
     parser.add_argument(
         "--nan", choices=experiments.NAN_POLICIES, default="drop", help="rows with missing values"
@@ -76,26 +114,52 @@ def _terms(text):
     return [name.strip() for name in names if name.strip()]
 
 
+def _number(value, spec, width=0):
+    return f"{value:{width}{spec}}" if np.isfinite(value) else f"{'n/a':>{width}s}"
+
+
 def _summary(fit):
+    bootstrap = {
+        "trials": "bootstrap over trials (whole trials resampled within cells)",
+        "residuals": "residual bootstrap (residuals of the Fourier fit resampled over cells)",
+        "none": "no bootstrap",
+    }[fit.bootstrap_method]
+    low_c, high_c = fit.cohesive_offset_interval
     lines = [
         f"cells: {len(fit.table)}, trials: {int(fit.table.trial_count.sum())}, "
         f"terms: {len(fit.terms)}",
-        f"R^2 = {fit.r_squared:.5f} (x {fit.r_squared_x:.5f}, z {fit.r_squared_z:.5f}); "
-        f"RMSE = {fit.rmse / N_PER_CM3:.5f} N/cm^3",
-        f"cohesive offset = {fit.cohesive_offset:.4g} Pa "
-        f"(std err {fit.cohesive_offset_error:.4g} Pa, CI {fit.cohesive_offset_interval[0]:.4g} "
-        f"to {fit.cohesive_offset_interval[1]:.4g} Pa; extra depth c / alpha_z(0, 90 deg)); "
+        *fit.table.accounting(),
+        f"R^2 = {_number(fit.r_squared, '.5f')} (x {_number(fit.r_squared_x, '.5f')}, "
+        f"z {_number(fit.r_squared_z, '.5f')}); RMSE = {fit.rmse / N_PER_CM3:.5f} N/cm^3",
+        f"intervals: {bootstrap}",
+        f"cohesive offset = {_number(fit.cohesive_offset, '.4g')} Pa "
+        f"(std err {_number(fit.cohesive_offset_error, '.4g')} Pa, CI {_number(low_c, '.4g')} "
+        f"to {_number(high_c, '.4g')} Pa; extra depth c / alpha_z(0, 90 deg)); "
         f"in the material: {fit.material.cohesive_offset:.4g} Pa",
+        f"cohesive offset decision: {fit.cohesive_offset_reason}",
+        *(f"note: {note}" for note in fit.notes),
         f"{'term':9s} {'N/cm^3':>10s} {'std err':>10s} {'CI low':>10s} {'CI high':>10s}",
     ]
     for term in fit.terms:
         low, high = fit.confidence_intervals[term]
         lines.append(
-            f"{term:9s} {fit.coefficients[term] / N_PER_CM3:10.5f} "
-            f"{fit.standard_errors[term] / N_PER_CM3:10.5f} "
-            f"{low / N_PER_CM3:10.5f} {high / N_PER_CM3:10.5f}"
+            f"{term:9s} {_number(fit.coefficients[term] / N_PER_CM3, '.5f', 10)} "
+            f"{_number(fit.standard_errors[term] / N_PER_CM3, '.5f', 10)} "
+            f"{_number(low / N_PER_CM3, '.5f', 10)} {_number(high / N_PER_CM3, '.5f', 10)}"
         )
     return "\n".join(lines)
+
+
+def _ledger_csv(table):
+    import csv
+    import io
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["trial_id", "kind", "status", "reason"])
+    for entry in table.ledger:
+        writer.writerow([entry.trial_id, entry.kind, entry.status, entry.reason])
+    return buffer.getvalue()
 
 
 def _write_report(folder, data, table, fit, settings):
@@ -104,6 +168,7 @@ def _write_report(folder, data, table, fit, settings):
 
     table.save(folder / "alpha_table.csv")
     (folder / "fit_summary.txt").write_text(_summary(fit) + "\n", encoding="utf-8")
+    (folder / "trials.csv").write_text(_ledger_csv(table), encoding="utf-8")
     (folder / "provenance.json").write_text(
         json.dumps(dict(fit.material.provenance), indent=2) + "\n", encoding="utf-8"
     )
@@ -132,18 +197,26 @@ def run(args):
         raise ValueError(f"-o/--output: {output} is a folder; expected a .json file path")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", experiments.DroppedRowsWarning)
-        data = experiments.read(args.data, nan=args.nan)
+        data = experiments.read(args.data, nan=args.nan, require_rods=not args.no_rod)
     for warning in caught:
         print(f"terradyn: warning: {warning.message}", file=sys.stderr)
     # the same settings for the fit and for the report's stress figure
     settings = {
         "depth_window": (args.depth_min_cm * CM, args.depth_max_cm * CM),
         "steady_fraction": args.steady_fraction,
-        "subtract_rod": True,
+        "subtract_rod": not args.no_rod,
     }
-    table = fitting.alpha_table(data, **settings)
+    table = fitting.alpha_table(
+        data, **settings, min_depth_span=args.min_depth_span_cm * CM, intercept=args.intercept
+    )
     fit = fitting.fit_law(
-        table, _terms(args.terms), bootstrap=args.bootstrap, seed=args.seed, name=args.name
+        table,
+        _terms(args.terms),
+        bootstrap=args.bootstrap,
+        seed=args.seed,
+        name=args.name,
+        cohesive_offset=args.cohesive_offset,
+        bootstrap_method=args.bootstrap_method,
     )
     if args.report:
         with report_folder(args.report) as folder:

@@ -39,7 +39,12 @@ def register(subparsers):
         default="-60,-30,0,30,60,90",
         help="attack angles (write --attack-angles-deg=-60,... when the list starts with a minus)",
     )
-    parser.add_argument("--intrusion-angles-deg", default="0,30,60,90", help="intrusion angles")
+    parser.add_argument(
+        "--intrusion-angles-deg",
+        default="0,30,60,90",
+        help="intrusion angles in [-90, 90] (negative: extraction, the plate pulled up; write "
+        "--intrusion-angles-deg=-45,... when the list starts with a minus)",
+    )
     parser.add_argument("--repeats", type=int, default=3, help="plate trials per cell")
     parser.add_argument(
         "--cohesive-offset-pa",
