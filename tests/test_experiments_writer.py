@@ -6,12 +6,12 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import terradyn as td
-from terradyn.experiments import writer
 
 
 @pytest.fixture(scope="module")
@@ -59,23 +59,33 @@ def test_what_cannot_be_read_back_is_refused_before_writing(
 
 
 def test_a_failed_swap_restores_the_old_folder(small, tmp_path, monkeypatch):
-    folder = tmp_path / "d"
-    folder.mkdir()
+    # the rule changed with issue 10: --overwrite replaces only what terradyn wrote, so the
+    # folder is one terradyn wrote (with the user's file added); a move that fails midway
+    # puts the old files back, and the user's file survives both runs
+    from terradyn.io import outputs
+
+    folder = td.experiments.write(small, tmp_path / "d")
+    before = {p.name: p.read_bytes() for p in folder.iterdir()}
     (folder / "mine.txt").write_text("the user's data")
     real = os.replace
-    calls = []
+    moved_in = []
 
     def failing(source, target):
-        calls.append((source, target))
-        if len(calls) == 2:  # the new folder into place
-            raise OSError("disk full")
+        if Path(source).parent.name.endswith(".tmp"):  # a new file into place
+            moved_in.append(source)
+            if len(moved_in) == 2:
+                raise OSError("disk full")
         return real(source, target)
 
-    monkeypatch.setattr(writer.os, "replace", failing)
+    monkeypatch.setattr(outputs.os, "replace", failing)
     with pytest.raises(OSError, match="disk full"):
-        td.experiments.write(small, folder, overwrite=True)
+        td.experiments.write(renamed(small, ["rod-b", "plate-b"]), folder, overwrite=True)
     assert (folder / "mine.txt").read_text() == "the user's data"
+    assert {p.name: p.read_bytes() for p in folder.iterdir() if p.name != "mine.txt"} == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["d"]  # no temporary left
-    monkeypatch.setattr(writer.os, "replace", real)
-    td.experiments.write(small, folder, overwrite=True)
-    assert not (folder / "mine.txt").exists() and (folder / "manifest.csv").is_file()
+    monkeypatch.setattr(outputs.os, "replace", real)
+    td.experiments.write(renamed(small, ["rod-b", "plate-b"]), folder, overwrite=True)
+    assert (folder / "mine.txt").read_text() == "the user's data"
+    assert sorted(p.name for p in folder.iterdir()) == [
+        ".terradyn-output", "manifest.csv", "mine.txt", "plate-b.csv", "rod-b.csv"
+    ]  # fmt: skip

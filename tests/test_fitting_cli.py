@@ -113,7 +113,9 @@ def test_compare_prints_ratios_and_writes_figures(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "li2013-generic: alpha_x(90,0)/alpha_z(0,90) = 0.3700" in out
     names = {p.name for p in (tmp_path / "cmp").iterdir()}
-    assert names == {"law_maps.png", "coefficients.png", "scaled_coefficients.csv"}
+    assert names == {  # .terradyn-output: the marker of a folder terradyn wrote (issue 10)
+        "law_maps.png", "coefficients.png", "scaled_coefficients.csv", ".terradyn-output"
+    }  # fmt: skip
     assert main(["compare", "li2013-generic", str(tmp_path / "missing.json")]) == 2
     assert "does not exist" in one_error_line(capsys)
 
@@ -143,7 +145,9 @@ def test_validate_against_its_own_prediction(tmp_path, capsys):
     assert main(args) == 0
     out = capsys.readouterr().out
     assert "fz: RMSE = " in out and "R^2 = 1.0000" in out
-    assert {p.name for p in (tmp_path / "v").iterdir()} == {"validation.png", "prediction.csv"}
+    assert {p.name for p in (tmp_path / "v").iterdir()} == {
+        "validation.png", "prediction.csv", ".terradyn-output"  # the marker (issue 10)
+    }  # fmt: skip
     curve.write_text("depth_cm,fx_N\n1,2\n")
     assert main(args) == 2
     assert "curve.csv:1: missing column fz_<unit>" in one_error_line(capsys)

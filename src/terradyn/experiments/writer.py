@@ -1,8 +1,12 @@
 """Write an :class:`ExperimentDataset` as a folder in the format of ``docs/experiments.md``.
 
-The folder is written into a temporary sibling and moved into place at the
-end, so a failed write leaves nothing half-written; when an existing folder
-is replaced and the swap fails, the old folder is put back.  The manifest is
+The folder is written through :func:`terradyn.io.outputs.output_folder`: the
+files are written into a temporary folder inside it and moved into place at
+the end, so a failed write leaves nothing half-written, and when a move fails
+the old files are put back.  The folder carries terradyn's marker
+(``.terradyn-output``); ``overwrite`` replaces only the files that marker
+lists (files terradyn did not write are kept), and a non-empty folder
+without the marker is refused, as is a file in the folder's place.  The manifest is
 written with :mod:`csv` (fields with commas or quotes are quoted); what the
 reader cannot read back unchanged is refused before anything is written:
 metadata keys with ``:`` or line breaks, metadata values with line breaks,
@@ -12,18 +16,15 @@ line breaks, surrounding whitespace or a leading ``#``.
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import io
 import math
-import os
-import shutil
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from terradyn.experiments.reader import MANIFEST_NAME
+from terradyn.io.outputs import MARKER_NAME, TEMPORARY_PREFIX, folder_content, output_folder
 
 __all__ = ["write"]
 
@@ -92,24 +93,6 @@ def _manifest_text(dataset):
     return buffer.getvalue()
 
 
-def _swap(temporary, folder):
-    """Replace ``folder`` by ``temporary``; on failure the old folder is put back."""
-    old = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".old", dir=folder.parent))
-    kept = old / "data"
-    try:
-        os.replace(folder, kept)
-    except BaseException:
-        old.rmdir()
-        raise
-    try:
-        os.replace(temporary, folder)
-    except BaseException:
-        os.replace(kept, folder)
-        old.rmdir()
-        raise
-    shutil.rmtree(old, ignore_errors=True)
-
-
 def _trial_text(trial, *, synthetic=False):
     columns = [trial.time, trial.force[:, 0], trial.force[:, 1]]
     header = "time_s,fx_N,fz_N"
@@ -135,7 +118,8 @@ def write(dataset, folder, *, overwrite=False, progress=None):
     folder : str or path
         Target folder; it must not exist (or be empty) unless ``overwrite``.
     overwrite : bool
-        Replace an existing folder.
+        Replace the files of a folder terradyn wrote before (the files its
+        ``.terradyn-output`` marker lists; other files are kept).
     progress : callable, optional
         Wraps the iterable of trials (for example ``tqdm.tqdm``).
 
@@ -148,34 +132,31 @@ def write(dataset, folder, *, overwrite=False, progress=None):
     ------
     FileExistsError
         If ``folder`` exists, is not empty and ``overwrite`` is False.
+    terradyn.io.outputs.OutputError
+        With ``overwrite``: if ``folder`` is a file, or a non-empty folder
+        without terradyn's marker.
     ValueError
         For metadata or trial ids that the manifest cannot hold (see the
         module docstring) or a trial file name that cannot be used.
     """
     folder = Path(folder)
-    if folder.exists() and (not folder.is_dir() or any(folder.iterdir())) and not overwrite:
+    if folder.exists() and not overwrite and (not folder.is_dir() or folder_content(folder)):
         raise FileExistsError(f"folder: {folder} exists and is not empty (use overwrite)")
     _check_text(dataset)
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    temporary = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", suffix=".tmp", dir=folder.parent))
-    try:
-        names = set()
+    names = set()
+    for trial in dataset.trials:
+        name = trial.file or f"{trial.trial_id}.csv"
+        if (name in names or Path(name).name != name or name in (MANIFEST_NAME, MARKER_NAME)
+                or name.startswith(TEMPORARY_PREFIX)):  # fmt: skip
+            raise ValueError(f"dataset: trial {trial.trial_id!r} has an unusable file {name!r}")
+        names.add(name)
+    with output_folder(
+        folder, command="simulate-experiment", option="folder", replace=True
+    ) as temporary:
         trials = dataset.trials if progress is None else progress(dataset.trials)
         for trial in trials:
-            name = trial.file or f"{trial.trial_id}.csv"
-            if name in names or Path(name).name != name or name == MANIFEST_NAME:
-                raise ValueError(f"dataset: trial {trial.trial_id!r} has an unusable file {name!r}")
-            names.add(name)
-            (temporary / name).write_text(
+            (temporary / (trial.file or f"{trial.trial_id}.csv")).write_text(
                 _trial_text(trial, synthetic=dataset.synthetic), encoding="utf-8"
             )
         (temporary / MANIFEST_NAME).write_text(_manifest_text(dataset), encoding="utf-8")
-        if folder.exists():
-            _swap(temporary, folder)
-        else:
-            os.replace(temporary, folder)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            shutil.rmtree(temporary)
-        raise
     return folder

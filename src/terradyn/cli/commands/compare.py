@@ -7,8 +7,9 @@ import csv
 import io
 
 from terradyn import materials
-from terradyn.cli.lawarg import report_folder
+from terradyn.cli.lawarg import material_input, report_folder
 from terradyn.fitting.compare import horizontal_vertical_ratio, scaled_coefficients
+from terradyn.io.outputs import check_outputs
 
 
 def register(subparsers):
@@ -45,6 +46,13 @@ def _table(first, second):
 
 
 def run(args):
+    check_outputs(
+        {"-o/--output": args.output},
+        {
+            "first MATERIAL": material_input(args.first),
+            "second MATERIAL": material_input(args.second),
+        },
+    )
     first = materials.resolve(args.first, argument="first MATERIAL")
     second = materials.resolve(args.second, argument="second MATERIAL")
     text = _table(first, second)
@@ -52,7 +60,7 @@ def run(args):
         from terradyn.plotting import fitting as figures
         from terradyn.plotting._backend import save
 
-        with report_folder(args.output) as folder:
+        with report_folder(args.output, command="compare", option="-o/--output") as folder:
             (folder / "scaled_coefficients.csv").write_text(text, encoding="utf-8")
             save(figures.plot_law_comparison(first, second), folder / "law_maps.png")
             save(figures.plot_scaled_coefficients([first, second]), folder / "coefficients.png")

@@ -14,6 +14,7 @@ from terradyn import experiments, fitting, materials
 from terradyn.cli.lawarg import report_folder
 from terradyn.conventions import CM, N_PER_CM3
 from terradyn.fitting.processing import DEFAULT_DEPTH_WINDOW, DEFAULT_STEADY_FRACTION
+from terradyn.io.outputs import check_outputs
 
 
 def register(subparsers):
@@ -135,6 +136,10 @@ def run(args):
         data = experiments.read(args.data, nan=args.nan)
     for warning in caught:
         print(f"terradyn: warning: {warning.message}", file=sys.stderr)
+    folder = Path(args.data)
+    dataset_files = [folder, folder / experiments.MANIFEST_NAME]
+    dataset_files += [folder / trial.file for trial in data.trials if trial.file]
+    check_outputs({"-o/--output": output, "--report": args.report}, {"DATA": dataset_files})
     # the same settings for the fit and for the report's stress figure
     settings = {
         "depth_window": (args.depth_min_cm * CM, args.depth_max_cm * CM),
@@ -146,7 +151,7 @@ def run(args):
         table, _terms(args.terms), bootstrap=args.bootstrap, seed=args.seed, name=args.name
     )
     if args.report:
-        with report_folder(args.report) as folder:
+        with report_folder(args.report, command="fit") as folder:
             _write_report(folder, data, table, fit, settings)
             materials.save(fit.material, output)
     else:

@@ -11,8 +11,10 @@ import numpy as np
 
 from terradyn import geometry, materials
 from terradyn.cli.errors import CommandError
+from terradyn.cli.lawarg import material_input
 from terradyn.conventions import CM
 from terradyn.io.atomic import write_text_atomic
+from terradyn.io.outputs import check_outputs
 from terradyn.io.shapes import read_points
 from terradyn.translation import force_vs_depth
 
@@ -125,8 +127,16 @@ def run(args):
         raise CommandError(f"-o: {output} is a folder; expected a CSV file path")
     if args.plot and Path(args.plot).is_dir():
         raise CommandError(f"--plot: {args.plot} is a folder; expected a PNG file path")
+    shape_file = Path(args.shape).suffix.lower() == ".csv" or Path(args.shape).is_file()
+    check_outputs(
+        {"-o/--output": output, "--plot": args.plot},
+        {
+            "--shape": args.shape if shape_file else None,
+            "--material": material_input(args.material),
+        },
+    )
     material = materials.resolve(args.material, argument="--material")
-    if Path(args.shape).suffix.lower() == ".csv" or Path(args.shape).is_file():
+    if shape_file:
         points = read_points(args.shape)
         build = geometry.outline if args.profile == "closed" else geometry.polyline
         body = build(points, width=width, n_elements=args.elements)

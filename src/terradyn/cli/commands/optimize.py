@@ -59,9 +59,12 @@ def register(subparsers):
 
 def run(args):
     from terradyn import materials
+    from terradyn.cli.lawarg import material_input
     from terradyn.design import optimize
     from terradyn.io.atomic import write_text_atomic
+    from terradyn.io.outputs import check_outputs
 
+    check_outputs({"-o/--output": args.output}, {"--material": material_input(args.material)})
     family = family_from_args(args)
     material = materials.resolve(args.material, argument="--material")
     budget = None if args.area_budget_cm2 is None else args.area_budget_cm2 * 1e-4

@@ -6,6 +6,8 @@ from pathlib import Path
 
 from terradyn import materials
 from terradyn.cli.errors import CommandError
+from terradyn.cli.lawarg import material_input
+from terradyn.io.outputs import check_outputs
 
 
 def register(subparsers):
@@ -31,6 +33,7 @@ def run(args):
         raise CommandError(f"--resolution: expected at least 2, got {args.resolution}")
     if Path(args.output).is_dir():
         raise CommandError(f"-o: {args.output} is a folder; expected a PNG file path")
+    check_outputs({"-o/--output": args.output}, {"MATERIAL": material_input(args.material)})
     material = materials.resolve(args.material, argument="MATERIAL")
     from terradyn.plotting._backend import save
     from terradyn.plotting.core import law_heatmaps

@@ -7,8 +7,9 @@ import math
 from pathlib import Path
 
 from terradyn import experiments, materials
-from terradyn.cli.lawarg import progress
+from terradyn.cli.lawarg import material_input, progress
 from terradyn.conventions import CM
+from terradyn.io.outputs import OutputError, check_outputs, folder_content
 
 
 def _angles(text, option):
@@ -62,10 +63,16 @@ def register(subparsers):
 
 
 def run(args):
-    law = materials.resolve(args.material, argument="MATERIAL")
     output = Path(args.output)
-    if output.exists() and not args.overwrite and (not output.is_dir() or any(output.iterdir())):
+    check_outputs({"-o/--output": output}, {"MATERIAL": material_input(args.material)})
+    if output.exists() and not output.is_dir():
+        raise ValueError(
+            f"-o/--output: {output} is a file, not a folder; --overwrite never replaces a file "
+            "with a folder"
+        )
+    if output.exists() and not args.overwrite and folder_content(output):
         raise ValueError(f"-o/--output: {output} exists and is not empty (use --overwrite)")
+    law = materials.resolve(args.material, argument="MATERIAL")
     protocol = experiments.StudyProtocol(
         attack_angles=_angles(args.attack_angles_deg, "--attack-angles-deg"),
         intrusion_angles=_angles(args.intrusion_angles_deg, "--intrusion-angles-deg"),
@@ -91,8 +98,9 @@ def run(args):
             overwrite=args.overwrite,
             progress=lambda trials: progress(trials, description="writing trials"),
         )
-    except FileExistsError as error:
-        raise ValueError(f"-o/--output: {error}") from None
+    except (FileExistsError, OutputError) as error:
+        message = str(error).removeprefix("folder: ")
+        raise ValueError(f"-o/--output: {message}") from None
     print(
         f"wrote {len(data.plates())} plate trials and {len(data.rods())} rod-only runs "
         f"(SYNTHETIC, law {law.name}) to {args.output}"

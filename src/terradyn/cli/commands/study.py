@@ -53,7 +53,17 @@ def register(subparsers):
 
 
 def run(args):
+    from terradyn.cli.lawarg import material_input
+    from terradyn.io.outputs import check_outputs
     from terradyn.study.runner import run_study
+
+    check_outputs(
+        {"-o/--output": args.output},
+        {
+            "--material": material_input(args.material),
+            "--comparison": material_input(args.comparison),
+        },
+    )
 
     bars = {}
 

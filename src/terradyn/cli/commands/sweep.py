@@ -66,8 +66,11 @@ def register(subparsers):
 
 def run(args):
     from terradyn import materials
+    from terradyn.cli.lawarg import material_input
     from terradyn.design import SweepSpec, extremes, sweep
+    from terradyn.io.outputs import check_outputs
 
+    check_outputs({"-o/--output": args.output}, {"--material": material_input(args.material)})
     family = family_from_args(args)
     material = materials.resolve(args.material, argument="--material")
     spec = SweepSpec(

@@ -8,10 +8,11 @@ import io
 import math
 
 from terradyn import geometry, materials
-from terradyn.cli.lawarg import report_folder
+from terradyn.cli.lawarg import material_input, report_folder
 from terradyn.conventions import CM
 from terradyn.experiments.curves import read_force_curve
 from terradyn.fitting.validation import validate_forces
+from terradyn.io.outputs import check_outputs
 from terradyn.io.shapes import read_points
 
 
@@ -78,6 +79,14 @@ def run(args):
         raise ValueError(
             f"--intrusion-angle-deg: expected an angle in [-90, 90], got {args.intrusion_angle_deg}"
         )
+    check_outputs(
+        {"-o/--output": args.output},
+        {
+            "CSV": args.measured,
+            "--material": material_input(args.material),
+            "--shape-csv": args.shape_csv,
+        },
+    )
     law = materials.resolve(args.material, argument="--material")
     body = _body(args)
     depth, force = read_force_curve(args.measured)
@@ -93,7 +102,7 @@ def run(args):
         from terradyn.plotting import fitting as figures
         from terradyn.plotting._backend import save
 
-        with report_folder(args.output) as folder:
+        with report_folder(args.output, command="validate", option="-o/--output") as folder:
             (folder / "prediction.csv").write_text(_prediction_csv(result), encoding="utf-8")
             title = f"{args.measured} vs {law.name}, gamma = {args.intrusion_angle_deg:g} deg"
             save(figures.plot_validation(result, title=title), folder / "validation.png")
