@@ -8,13 +8,21 @@ it finishes (in completion order, not submission order).  At most two tasks
 per worker are in flight, so memory stays bounded whatever the number of
 tasks.  Local workers are forked where the platform can (the payload is not
 pickled again per task); on Dask the payload is scattered once to every
-worker.
+worker.  Local workers exit when the process that started them dies (even by
+``kill -9``): on Linux the kernel sends them SIGKILL (``PR_SET_PDEATHSIG``),
+and everywhere a daemon thread in each worker exits it once its parent is
+gone.
 """
 
 from __future__ import annotations
 
 import concurrent.futures
 import multiprocessing
+import os
+import signal
+import sys
+import threading
+import time
 
 __all__ = ["run_tasks"]
 
@@ -48,10 +56,39 @@ def run_tasks(function, payload, tasks, store, *, workers=1, scheduler=None):
             store(key, function(payload, *arguments))
 
 
+#: how often a worker checks that its parent is alive [s]
+PARENT_POLL_INTERVAL = 0.2
+
+
+def _exit_with_parent(parent):
+    """Worker initializer: exit as soon as the process ``parent`` is gone."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+        except (OSError, AttributeError):  # pragma: no cover - no prctl: the thread alone
+            pass
+    if os.getppid() != parent:  # died before the signal was armed
+        os._exit(1)
+    threading.Thread(
+        target=_watch_parent, args=(parent,), name="terradyn-parent-watch", daemon=True
+    ).start()
+
+
+def _watch_parent(parent):
+    while os.getppid() == parent:
+        time.sleep(PARENT_POLL_INTERVAL)
+    os._exit(1)
+
+
 def _run_processes(function, payload, tasks, store, workers):
     method = "fork" if "fork" in multiprocessing.get_all_start_methods() else None
     context = multiprocessing.get_context(method)
-    with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
+    with concurrent.futures.ProcessPoolExecutor(
+        workers, mp_context=context, initializer=_exit_with_parent, initargs=(os.getpid(),)
+    ) as pool:
         pending = {}
         queue = list(tasks)
         limit = 2 * workers  # bounded in-flight results: bounded memory

@@ -33,13 +33,18 @@ chunk is written atomically as ``chunks/chunk-NNNNNN.parquet`` beside a
 size, whatever the family size).  A run on a folder that holds the same sweep
 skips the finished chunks; a folder that holds a different sweep (or anything
 else) is refused before anything is written, and so is a folder that another
-run is writing (an OS file lock, ``.sweep.lock``).  Chunks run in this process,
+run is writing (an OS file lock, ``.sweep.lock``).  Each chunk's SHA-256 is
+checked on resume: a chunk whose files do not match is computed again, with a
+:class:`ChunkRecomputedWarning` naming it.  The manifest is written with the
+first chunk, so a run that fails before it leaves no manifest (and no folder
+it created).  Chunks run in this process,
 in ``workers`` local processes, or on a Dask distributed cluster
 (``scheduler``); the table is the same whichever runs them.
 """
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -59,12 +64,22 @@ __all__ = [
     "DEFAULT_INTRUSION_ANGLES",
     "MANIFEST_NAME",
     "TABLE_NAME",
+    "ChunkRecomputedWarning",
     "SweepResult",
     "SweepSpec",
     "check_folder",
     "sweep",
     "sweep_chunk",
 ]
+
+#: files the study writes into its sweep folder (their temporaries are cleaned too)
+_STUDY_NAMES = ("summary.md", "report.html")
+
+
+class ChunkRecomputedWarning(UserWarning):
+    """A chunk file on disk could not be used (checksum mismatch, unreadable,
+    wrong rows) and is computed again; the message names the chunk."""
+
 
 #: intrusion angles of the powder study's footpad sweep (20, 45, 90 deg) [rad]
 DEFAULT_INTRUSION_ANGLES = tuple(float(v) for v in np.radians((20.0, 45.0, 90.0)))
@@ -400,32 +415,61 @@ def sweep(
     if output is None:
         return _sweep_in_memory(spec, chunk_size, workers, scheduler, progress)
     directory = Path(output)
-    chunk_size = store_files.prepare_folder(
-        directory, spec.to_dict(), size=spec.family.size, chunk_size=chunk_size
-    )
-    with store_files.folder_lock(directory):
-        return _sweep_into(spec, directory, chunk_size, workers, scheduler, csv, load, progress)
+    record = spec.to_dict()
+    size = spec.family.size
+    store_files.prepare_folder(directory, record, size=size, chunk_size=chunk_size, write=False)
+    created = not directory.exists()
+    directory.mkdir(parents=True, exist_ok=True)
+    try:
+        with store_files.folder_lock(directory):
+            # checked again under the lock: another run may have started meanwhile
+            stored = store_files.prepare_folder(
+                directory, record, size=size, chunk_size=chunk_size, write=False
+            )
+            new = stored is None
+            if new:
+                stored = DEFAULT_CHUNK_SIZE if chunk_size is None else chunk_size
+            return _sweep_into(
+                spec, directory, stored, new, workers, scheduler, csv, load, progress
+            )
+    except BaseException:
+        # a run that stored nothing in a new folder leaves no manifest, lock or folder
+        store_files.discard_unstarted(directory, created=created)
+        raise
 
 
-def _sweep_into(spec, directory, chunk_size, workers, scheduler, csv, load, progress):
-    """The part of :func:`sweep` that writes into a prepared, locked folder."""
+def _sweep_into(spec, directory, chunk_size, new, workers, scheduler, csv, load, progress):
+    """The part of :func:`sweep` that writes into a checked, locked folder
+    (``new``: no manifest yet; it is written when the first chunk is stored)."""
     ranges = store_files.chunk_ranges(spec.family.size, chunk_size)
-    store_files.remove_stale(directory)  # left by a killed run
+    store_files.remove_stale(directory, names=_STUDY_NAMES)  # left by a killed run
     rows = len(spec.intrusion_angles)
     curve_rows = rows * spec.n_depths if spec.keep_curves else None
-    todo = [
-        r
-        for r in ranges
-        if not store_files.chunk_done(
+    todo = []
+    for r in ranges:
+        done, problem = store_files.chunk_status(
             directory, *r, rows_per_shape=rows, curve_rows_per_shape=curve_rows
         )
-    ]
+        if problem is not None:
+            warnings.warn(
+                f"sweep folder {directory}: chunk {r[0]} (shapes {r[1]} to {r[2] - 1}) is "
+                f"recomputed: {problem}",
+                ChunkRecomputedWarning,
+                stacklevel=3,
+            )
+        if not done:
+            todo.append(r)
     finished = len(ranges) - len(todo)
     if progress is not None:
         progress(finished, len(ranges))
-    counter = {"done": finished}
+    counter = {"done": finished, "manifest": not new}
 
     def store(index, columns, curves):
+        if not counter["manifest"]:
+            store_files.write_manifest(
+                directory, spec.to_dict(), size=spec.family.size, chunk_size=chunk_size
+            )
+            counter["manifest"] = True
         store_files.store_chunk(directory, index, columns, curves)
         counter["done"] += 1
         if progress is not None:

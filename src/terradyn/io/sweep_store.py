@@ -10,6 +10,16 @@ finished chunks are kept); a folder holding a different one, or anything
 that is not a sweep, is refused before anything is written; a folder another
 run is writing is refused by an OS file lock (``.sweep.lock``).
 
+Integrity: every chunk has a checksum file ``chunks/chunk-NNNNNN.sha256``
+(the SHA-256 of its chunk and curves files, written atomically before the
+chunk file is moved into place); on resume a chunk counts as finished only
+when its files match it, otherwise it is recomputed (and the caller says
+which chunk and why).  The manifest is written only when the first chunk is
+stored (:func:`write_manifest`), so a run that fails before computing
+anything leaves no manifest.  Every run first removes the temporary files of
+killed runs (terradyn's own patterns only: ``.<name>.*.tmp`` of the files it
+writes, and ``chunks/.*.tmp``).
+
 This module stores columns (mappings of name to array) and JSON records; it
 knows nothing of what a sweep computes (:mod:`terradyn.design.sweeps`).
 """
@@ -17,6 +27,7 @@ knows nothing of what a sweep computes (:mod:`terradyn.design.sweeps`).
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import os
 from pathlib import Path
@@ -33,10 +44,13 @@ __all__ = [
     "TABLE_NAME",
     "VERSION",
     "assemble",
+    "checksum_path",
     "chunk_done",
     "chunk_path",
     "chunk_ranges",
+    "chunk_status",
     "concat_tables",
+    "discard_unstarted",
     "folder_lock",
     "prepare_folder",
     "read_table",
@@ -45,6 +59,7 @@ __all__ = [
     "table_metadata",
     "to_table",
     "write_csv",
+    "write_manifest",
 ]
 
 #: file names inside a sweep folder
@@ -116,6 +131,19 @@ def chunk_path(directory, index, kind="chunk"):
     return Path(directory) / CHUNK_DIR / f"{kind}-{index:06d}.parquet"
 
 
+def checksum_path(directory, index):
+    """Path of the checksum file of chunk ``index``."""
+    return Path(directory) / CHUNK_DIR / f"chunk-{index:06d}.sha256"
+
+
+def _sha256(path):
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
 def _normalise(record):
     return json.loads(json.dumps(record))
 
@@ -128,6 +156,21 @@ def _differences(old, new, prefix=""):
             out += _differences(old.get(key), new.get(key), f"{prefix}{key}.")
         return out
     return [] if old == new else [prefix.rstrip(".")]
+
+
+def _leftover(entry):
+    """True for what a run leaves in a folder besides a sweep: its lock, its
+    temporaries, an empty ``chunks/``."""
+    if entry.name == LOCK_NAME:
+        return True
+    if entry.is_file() and entry.name.startswith(".") and entry.name.endswith(".tmp"):
+        return any(entry.name.startswith(f".{name}.") for name in _OWN_NAMES)
+    if entry.name == CHUNK_DIR and entry.is_dir():
+        return not any(entry.glob("chunk-*.parquet"))
+    return False
+
+
+_OWN_NAMES = (MANIFEST_NAME, TABLE_NAME, CURVES_NAME, CSV_NAME)
 
 
 def prepare_folder(directory, record, *, size, chunk_size, write=True):
@@ -143,7 +186,8 @@ def prepare_folder(directory, record, *, size, chunk_size, write=True):
     chunk_size : int or None
         Requested chunk size (None: the folder's, or the default).
     write : bool
-        Write the manifest of a new folder (False: check only).
+        Write the manifest of a new folder (False: check only; the sweep
+        writes it with :func:`write_manifest` when its first chunk is stored).
 
     Returns
     -------
@@ -154,7 +198,8 @@ def prepare_folder(directory, record, *, size, chunk_size, write=True):
     ------
     ValueError
         If the folder holds a different sweep, a different chunk size, or
-        anything that is not a sweep.
+        anything that is not a sweep (a lock or temporary files that a run
+        left are not counted).
     """
     directory = Path(directory)
     manifest_path = directory / MANIFEST_NAME
@@ -181,7 +226,7 @@ def prepare_folder(directory, record, *, size, chunk_size, write=True):
                 f"{chunk_size}; resume with the same chunk size"
             )
         return stored
-    if directory.exists() and any(directory.iterdir()):
+    if directory.exists() and not all(_leftover(entry) for entry in directory.iterdir()):
         raise ValueError(
             f"output: folder {directory} is not empty and holds no sweep manifest; "
             "refusing to write into it"
@@ -189,20 +234,44 @@ def prepare_folder(directory, record, *, size, chunk_size, write=True):
     if not write:
         return None
     chunk_size = DEFAULT_CHUNK_SIZE if chunk_size is None else int(chunk_size)
+    write_manifest(directory, record, size=size, chunk_size=chunk_size)
+    return chunk_size
+
+
+def write_manifest(directory, record, *, size, chunk_size):
+    """Write the manifest of a new sweep folder (atomically) and its ``chunks/``."""
+    directory = Path(directory)
     manifest = {
         "format": FORMAT,
         "version": VERSION,
-        "sweep": record,
+        "sweep": _normalise(record),
         "layout": {
-            "chunk_size": chunk_size,
+            "chunk_size": int(chunk_size),
             "chunks": len(chunk_ranges(size, chunk_size)),
             "shapes": size,
         },
     }
-    # the manifest first: a run killed between the two still leaves a folder it can resume
-    write_text_atomic(manifest_path, json.dumps(manifest, indent=2) + "\n")
+    # the manifest first: a run killed after it still leaves a folder it can resume
+    write_text_atomic(directory / MANIFEST_NAME, json.dumps(manifest, indent=2) + "\n")
     (directory / CHUNK_DIR).mkdir(parents=True, exist_ok=True)
-    return chunk_size
+
+
+def discard_unstarted(directory, *, created):
+    """After a run that stored no chunk in a new folder (no manifest): remove what
+    it left (its lock file, an empty ``chunks/``, temporaries, and the folder
+    itself when this run ``created`` it and nothing else is in it), so that the
+    next run starts afresh.  Call it after the lock is released."""
+    directory = Path(directory)
+    if not directory.is_dir() or (directory / MANIFEST_NAME).exists():
+        return
+    remove_stale(directory)
+    with contextlib.suppress(OSError):
+        (directory / LOCK_NAME).unlink(missing_ok=True)
+    with contextlib.suppress(OSError):
+        (directory / CHUNK_DIR).rmdir()
+    if created:
+        with contextlib.suppress(OSError):
+            directory.rmdir()
 
 
 @contextlib.contextmanager
@@ -227,44 +296,89 @@ def folder_lock(directory):
         lock.release()
 
 
-def remove_stale(directory):
-    """Remove the temporary chunk files a killed run left (hold the lock)."""
-    for stale in (Path(directory) / CHUNK_DIR).glob(".*.tmp"):
-        with contextlib.suppress(FileNotFoundError):
-            os.remove(stale)
+def remove_stale(directory, names=()):
+    """Remove the temporary files a killed run left (hold the lock): ``chunks/.*.tmp``
+    and ``.<name>.*.tmp`` for the files a sweep writes (and ``names``), nothing else."""
+    directory = Path(directory)
+    stale = list((directory / CHUNK_DIR).glob(".*.tmp"))
+    for name in (*_OWN_NAMES, *names):
+        stale += directory.glob(f".{name}.*.tmp")
+    for path in stale:
+        if path.is_file() and not path.is_symlink():
+            with contextlib.suppress(FileNotFoundError):
+                os.remove(path)
 
 
 # ---------------------------------------------------------------- chunks
-def chunk_done(directory, index, start, stop, *, rows_per_shape, curve_rows_per_shape=None):
-    """True if chunk ``index`` (shapes ``start .. stop - 1``) is on disk with
-    exactly the expected rows (and its curves file, when
-    ``curve_rows_per_shape`` is given)."""
+def chunk_status(directory, index, start, stop, *, rows_per_shape, curve_rows_per_shape=None):
+    """Whether chunk ``index`` (shapes ``start .. stop - 1``) is finished on disk.
+
+    Returns
+    -------
+    done : bool
+        True if the chunk's files match their checksums and hold exactly the
+        expected rows (and its curves file, when ``curve_rows_per_shape`` is
+        given).
+    problem : str or None
+        Why a chunk file that is there cannot be used (a checksum mismatch, no
+        checksum, unreadable, wrong rows); None when done or simply absent.
+    """
     _, pq = _arrow()
     expected = [(chunk_path(directory, index), rows_per_shape)]
     if curve_rows_per_shape is not None:
         expected.append((chunk_path(directory, index, "curves"), curve_rows_per_shape))
+    if not all(path.exists() for path, _ in expected):
+        return False, None
+    try:
+        sums = json.loads(checksum_path(directory, index).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False, "it has no readable checksum file"
     for path, per_shape in expected:
-        if not path.exists():
-            return False
+        name = f"{CHUNK_DIR}/{path.name}"
+        if not isinstance(sums, dict) or sums.get(path.name) != _sha256(path):
+            return False, f"{name} does not match its SHA-256 checksum"
         try:
             table = pq.read_table(path, columns=["shape"])
         except Exception:  # an unreadable chunk is recomputed
-            return False
+            return False, f"{name} cannot be read"
         shapes = table.column("shape").to_numpy()
         if (
             table.num_rows != (stop - start) * per_shape
             or shapes.min() != start
             or shapes.max() != stop - 1
         ):
-            return False
-    return True
+            return False, f"{name} does not hold the expected rows"
+    return True, None
+
+
+def chunk_done(directory, index, start, stop, *, rows_per_shape, curve_rows_per_shape=None):
+    """True if chunk ``index`` is finished on disk (see :func:`chunk_status`)."""
+    return chunk_status(
+        directory,
+        index,
+        start,
+        stop,
+        rows_per_shape=rows_per_shape,
+        curve_rows_per_shape=curve_rows_per_shape,
+    )[0]
 
 
 def store_chunk(directory, index, columns, curves=None):
-    """Write chunk ``index`` (columns, name -> array; curves likewise or None)."""
-    if curves is not None:  # curves first: the chunk file marks the chunk finished
-        _write_parquet(to_table(curves), chunk_path(directory, index, "curves"))
-    _write_parquet(to_table(columns), chunk_path(directory, index))
+    """Write chunk ``index`` (columns, name -> array; curves likewise or None).
+
+    Order: the curves file, then the checksum file, then the chunk file (the
+    chunk file marks the chunk finished; its checksum is already there)."""
+    _, pq = _arrow()
+    sums = {}
+    if curves is not None:
+        path = chunk_path(directory, index, "curves")
+        _write_parquet(to_table(curves), path)
+        sums[path.name] = _sha256(path)
+    path = chunk_path(directory, index)
+    with atomic_path(path) as temporary:
+        pq.write_table(to_table(columns), temporary)
+        sums[path.name] = _sha256(temporary)
+        write_text_atomic(checksum_path(directory, index), json.dumps(sums, indent=1) + "\n")
 
 
 def assemble(directory, ranges, name, kind, metadata):

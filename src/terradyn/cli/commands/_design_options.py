@@ -9,7 +9,9 @@ way).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
+import warnings
 
 import numpy as np
 
@@ -21,6 +23,7 @@ __all__ = [
     "add_strict_parser",
     "family_from_args",
     "progress_bar",
+    "warnings_as_lines",
 ]
 
 
@@ -206,6 +209,23 @@ def add_intrusion_options(parser, *, intrusion_angles_deg="20,45,90"):
         default="demo-powder",
         help="material preset or JSON file (default demo-powder, SYNTHETIC)",
     )
+
+
+@contextlib.contextmanager
+def warnings_as_lines(*categories):
+    """Print each warning as it comes as one line ``terradyn: warning: ...`` on stderr
+    (a recomputed sweep chunk, for example), not Python's two-line form; warnings
+    of ``categories`` are always shown."""
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        text = str(message).splitlines()[0] if str(message) else category.__name__
+        print(f"terradyn: warning: {text}", file=sys.stderr)
+
+    with warnings.catch_warnings():
+        warnings.showwarning = show
+        for category in categories:
+            warnings.simplefilter("always", category)
+        yield
 
 
 def progress_bar(label):

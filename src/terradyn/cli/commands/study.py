@@ -4,7 +4,12 @@ from __future__ import annotations
 
 import sys
 
-from terradyn.cli.commands._design_options import add_strict_parser, positive_int, progress_bar
+from terradyn.cli.commands._design_options import (
+    add_strict_parser,
+    positive_int,
+    progress_bar,
+    warnings_as_lines,
+)
 
 
 def register(subparsers):
@@ -54,6 +59,7 @@ def register(subparsers):
 
 def run(args):
     from terradyn.cli.lawarg import material_input
+    from terradyn.design.sweeps import ChunkRecomputedWarning
     from terradyn.io.outputs import check_outputs
     from terradyn.study.runner import run_study
 
@@ -75,16 +81,17 @@ def run(args):
         bars[stage](done, total)
 
     print("terradyn study: running ...", file=sys.stderr)
-    result = run_study(
-        args.output,
-        material=args.material,
-        comparison=args.comparison,
-        k=args.top,
-        workers=args.workers,
-        scheduler=args.scheduler,
-        run_optimizer=not args.no_optimize,
-        progress=progress,
-    )
+    with warnings_as_lines(ChunkRecomputedWarning):
+        result = run_study(
+            args.output,
+            material=args.material,
+            comparison=args.comparison,
+            k=args.top,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            run_optimizer=not args.no_optimize,
+            progress=progress,
+        )
     print(f"wrote {result.table_path}, {result.summary_path}, {result.html_path}")
     print(f"figures: {', '.join(str(p) for p in result.figures.values())}")
     for finding in result.findings:

@@ -16,6 +16,7 @@ from terradyn.cli.commands._design_options import (
     family_from_args,
     positive_int,
     progress_bar,
+    warnings_as_lines,
 )
 from terradyn.conventions import CM
 
@@ -68,6 +69,7 @@ def run(args):
     from terradyn import materials
     from terradyn.cli.lawarg import material_input
     from terradyn.design import SweepSpec, extremes, sweep
+    from terradyn.design.sweeps import ChunkRecomputedWarning
     from terradyn.io.outputs import check_outputs
 
     check_outputs({"-o/--output": args.output}, {"--material": material_input(args.material)})
@@ -82,16 +84,17 @@ def run(args):
         shadowing=not args.no_shadowing,
         keep_curves=args.curves,
     )
-    result = sweep(
-        spec,
-        output=args.output,
-        chunk_size=args.chunk_size,
-        workers=args.workers,
-        scheduler=args.scheduler,
-        csv=args.csv,
-        load=False,  # read back only the columns listed below: bounded memory for huge sweeps
-        progress=None if args.no_progress else progress_bar("sweep"),
-    )
+    with warnings_as_lines(ChunkRecomputedWarning):
+        result = sweep(
+            spec,
+            output=args.output,
+            chunk_size=args.chunk_size,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            csv=args.csv,
+            load=False,  # read back only these columns: bounded memory for huge sweeps
+            progress=None if args.no_progress else progress_bar("sweep"),
+        )
     import pyarrow.parquet as pq
 
     table = pq.read_table(
