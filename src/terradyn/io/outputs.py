@@ -36,6 +36,7 @@ __all__ = [
     "TEMPORARY_PREFIX",
     "OutputError",
     "check_outputs",
+    "check_replaceable",
     "folder_content",
     "marked_files",
     "output_folder",
@@ -185,6 +186,35 @@ def _remove(path):
         shutil.rmtree(path)
     else:
         path.unlink()
+
+
+def check_replaceable(folder, names, *, option="-o/--output"):
+    """Check, writing nothing, that ``names`` can be written into ``folder``
+    (by :func:`output_folder` in report mode): ``folder`` is absent or a
+    folder, and each name is absent or listed in its marker.
+
+    Raises
+    ------
+    OutputError
+        Naming the first file that terradyn did not write, or the file in the
+        folder's place.
+    """
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(
+            f"{option}: {folder} is a file, not a folder; terradyn never replaces a file "
+            "with a folder"
+        )
+    if not folder.is_dir():
+        return
+    own = marked_files(folder) or set()
+    for name in names:
+        target = folder / name
+        if (target.exists() or target.is_symlink()) and name not in own:
+            raise OutputError(
+                f"{option}: {target} exists and was not written by terradyn; refusing to "
+                "replace it (move it away or give another folder)"
+            )
 
 
 # ---------------------------------------------------------------- output folders

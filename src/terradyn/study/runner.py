@@ -14,7 +14,11 @@ depths past the grid; and writes into the output folder::
     summary.md, report.html                   the summary (HTML self-contained)
 
 Re-running on the same folder reuses the finished sweep chunks; a folder
-holding a different sweep is refused before anything is written.
+holding a different sweep is refused before anything is written, and so is a
+folder where a file the study writes (``summary.md``, ``report.html``,
+``figures/*.png``) exists and was not written by terradyn (the study marks
+what it writes with ``.terradyn-output``, in the folder and in ``figures/``;
+see :mod:`terradyn.io.outputs`).
 """
 
 from __future__ import annotations
@@ -29,7 +33,7 @@ from terradyn.design.families import FootpadFamily, default_family
 from terradyn.design.optimisation import optimize
 from terradyn.design.ranking import column, pareto_front, rows_at_angle
 from terradyn.design.sweeps import DEFAULT_INTRUSION_ANGLES, SweepSpec, check_folder, sweep
-from terradyn.io.atomic import write_text_atomic
+from terradyn.io.outputs import check_replaceable, output_folder
 from terradyn.study.findings import classify_shapes, study_findings
 from terradyn.study.report import Block, angle_blocks, render_html, render_markdown
 
@@ -37,6 +41,17 @@ __all__ = ["StudyResult", "run_study"]
 
 DEFAULT_MATERIAL = "demo-powder"
 DEFAULT_COMPARISON = "glass-beads"
+#: the figures of figures/ (PNG) and the summary files, in the order they are written
+FIGURE_NAMES = (
+    "sample_shapes",
+    "intrusion",
+    "force_depth",
+    "force_vs_area",
+    "stress_vs_area",
+    "gallery",
+    "materials",
+)
+SUMMARY_NAMES = ("summary.md", "report.html")
 #: the study's figure of one intrusion and its force curves used gamma = 70 deg
 CURVE_GAMMA_DEG = 70.0
 
@@ -156,8 +171,10 @@ def run_study(
     )
     directory = Path(output)
     comparison_dir = directory / "comparison"
-    check_folder(spec, directory)  # both checked before anything is written
+    check_folder(spec, directory)  # all checked before anything is written
     check_folder(other_spec, comparison_dir)
+    check_replaceable(directory, SUMMARY_NAMES)
+    check_replaceable(directory / "figures", [f"{name}.png" for name in FIGURE_NAMES])
 
     def stage(name):
         if progress is None:
@@ -239,18 +256,6 @@ def run_study(
         history = force_vs_depth(body, main_material, gamma=curve_gamma, depths=depths)
         curves[label] = (depths, history.force[:, 0], history.force[:, 1])
     paths = {}
-
-    def save(name, figure):
-        paths[name] = figures_module.save_figure(figure, figure_dir / f"{name}.png")
-
-    save("sample_shapes", figures_module.plot_shapes(family, samples, labels=labels))
-    save(
-        "intrusion",
-        figures_module.plot_intrusion(
-            family, samples[-1], intrusion_angle=curve_gamma, max_depth=max_depth
-        ),
-    )
-    save("force_depth", figures_module.plot_force_depth(curves, intrusion_angle=curve_gamma))
     # the figures take plain arrays: plotting sits below the study and knows no table
     columns = {name: column(table, name) for name in ("shape", "area_m2", "fz_N", "stress_Pa")}
     rows = {gamma_deg: _rows(table, gamma_deg) for gamma_deg in gammas_list}
@@ -263,18 +268,32 @@ def run_study(
         gamma_deg: (columns["fz_N"][rows[gamma_deg]], other_fz[_rows(other_table, gamma_deg)])
         for gamma_deg in gammas_list
     }
-    save(
-        "force_vs_area",
-        figures_module.plot_force_vs_area(columns, family, rows=rows, fronts=fronts, k=k),
-    )
-    save("stress_vs_area", figures_module.plot_stress_vs_area(columns, rows=rows, k=k))
-    save("gallery", figures_module.plot_gallery(columns, family, rows=rows, k=k))
-    save(
-        "materials",
-        figures_module.plot_material_comparison(
-            pairs, names=(main_material.name, other_material.name)
-        ),
-    )
+    with output_folder(figure_dir, command="study") as temporary:
+
+        def save(name, figure):
+            figures_module.save_figure(figure, temporary / f"{name}.png")
+            paths[name] = figure_dir / f"{name}.png"
+
+        save("sample_shapes", figures_module.plot_shapes(family, samples, labels=labels))
+        save(
+            "intrusion",
+            figures_module.plot_intrusion(
+                family, samples[-1], intrusion_angle=curve_gamma, max_depth=max_depth
+            ),
+        )
+        save("force_depth", figures_module.plot_force_depth(curves, intrusion_angle=curve_gamma))
+        save(
+            "force_vs_area",
+            figures_module.plot_force_vs_area(columns, family, rows=rows, fronts=fronts, k=k),
+        )
+        save("stress_vs_area", figures_module.plot_stress_vs_area(columns, rows=rows, k=k))
+        save("gallery", figures_module.plot_gallery(columns, family, rows=rows, k=k))
+        save(
+            "materials",
+            figures_module.plot_material_comparison(
+                pairs, names=(main_material.name, other_material.name)
+            ),
+        )
     timings["figures_s"] = time.perf_counter() - start
 
     blocks = _blocks(
@@ -292,12 +311,14 @@ def run_study(
         timings=timings,
         clock=clock,
     )
-    summary_path = write_text_atomic(
-        directory / "summary.md", render_markdown(blocks, base=directory)
-    )
-    html_path = write_text_atomic(
-        directory / "report.html", render_html(blocks, title="terradyn footpad study")
-    )
+    summary_path, html_path = (directory / name for name in SUMMARY_NAMES)
+    with output_folder(directory, command="study") as temporary:
+        (temporary / summary_path.name).write_text(
+            render_markdown(blocks, base=directory), encoding="utf-8"
+        )
+        (temporary / html_path.name).write_text(
+            render_html(blocks, title="terradyn footpad study"), encoding="utf-8"
+        )
     timings["total_s"] = time.perf_counter() - clock
     return StudyResult(
         directory,
