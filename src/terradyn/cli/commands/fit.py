@@ -19,6 +19,7 @@ from terradyn.fitting.processing import (
     DEFAULT_STEADY_FRACTION,
     INTERCEPTS,
 )
+from terradyn.io.outputs import check_outputs
 
 
 def register(subparsers):
@@ -200,6 +201,10 @@ def run(args):
         data = experiments.read(args.data, nan=args.nan, require_rods=not args.no_rod)
     for warning in caught:
         print(f"terradyn: warning: {warning.message}", file=sys.stderr)
+    folder = Path(args.data)
+    dataset_files = [folder, folder / experiments.MANIFEST_NAME]
+    dataset_files += [folder / trial.file for trial in data.trials if trial.file]
+    check_outputs({"-o/--output": output, "--report": args.report}, {"DATA": dataset_files})
     # the same settings for the fit and for the report's stress figure
     settings = {
         "depth_window": (args.depth_min_cm * CM, args.depth_max_cm * CM),
@@ -219,7 +224,7 @@ def run(args):
         bootstrap_method=args.bootstrap_method,
     )
     if args.report:
-        with report_folder(args.report) as folder:
+        with report_folder(args.report, command="fit") as folder:
             _write_report(folder, data, table, fit, settings)
             materials.save(fit.material, output)
     else:
