@@ -10,7 +10,7 @@ from terradyn.cli import commands
 from terradyn.cli.main import build_parser
 
 #: unit tokens: SI symbols in lower case (n = newton, pa = pascal), powers as digits
-UNITS = ("m", "cm", "mm", "m2", "cm2", "m3", "s", "s2", "kg", "n", "pa", "hz", "deg")
+UNITS = ("m", "cm", "mm", "m2", "cm2", "m3", "s", "s2", "kg", "n", "pa", "hz", "deg", "gb")
 
 #: quantity and qualifier words (whole words; a new option adds its words here)
 WORDS = (
@@ -24,7 +24,7 @@ WORDS = (
     "report", "resolution", "rod", "samples", "scatter", "scheduler", "seed", "shadowing",
     "shape", "size", "speed", "speeds", "steady", "fraction", "steps", "stroke", "surface",
     "table", "terms", "thickness", "top", "unit", "width", "workers", "crush", "version",
-    "overwrite",
+    "overwrite", "memory", "timeout",
     "help",
 )  # fmt: skip
 

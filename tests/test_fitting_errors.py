@@ -386,9 +386,8 @@ def test_fit_cli_option_errors(plates, tmp_path, capsys, case):
 
 
 def test_fit_cli_unknown_nan_policy(plates, tmp_path, capsys):
-    with pytest.raises(SystemExit) as info:
-        main(["fit", str(plates), "-o", str(tmp_path / "law.json"), "--nan", "ignore"])
-    assert info.value.code == 2
+    # main returns the exit code of a parse error too (the message is one line)
+    assert main(["fit", str(plates), "-o", str(tmp_path / "law.json"), "--nan", "ignore"]) == 2
     assert "invalid choice: 'ignore'" in capsys.readouterr().err
 
 

@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["check_choice", "positive", "readonly"]
+__all__ = ["SolverError", "check_choice", "positive", "readonly"]
+
+
+class SolverError(RuntimeError):
+    """A numerical solver (an integrator, an optimiser) that failed on valid-looking
+    inputs; the message says which solver and why.  The command line prints it as
+    one line (exit code 2)."""
 
 
 def readonly(values, *, dtype=float):

@@ -7,18 +7,28 @@ imports none): the others appear in the help from the table
 :data:`terradyn.cli.commands.COMMANDS`.  A
 handler returns an exit code (or None for 0).  Errors a user can cause
 (``ValueError``, ``TypeError``, ``FileNotFoundError``, :class:`CommandError`)
-are printed as one line and exit with code 2; nothing else is printed.
+are printed as one line and exit with code 2; nothing else is printed
+(:func:`main` lists the failures it catches).
 """
 
 from __future__ import annotations
 
-import argparse
+import contextlib
 import importlib
+import os
 import sys
 
 from terradyn._version import __version__
+from terradyn.checks import SolverError
 from terradyn.cli import commands
-from terradyn.cli.errors import CommandError
+from terradyn.cli.errors import CommandError, cli_message
+from terradyn.cli.options import (
+    OneLineParser,
+    add_memory_budget_option,
+    check_finite_numbers,
+    join_negative_values,
+)
+from terradyn.memory import BUDGET_VARIABLE
 
 __all__ = ["CommandError", "build_parser", "main"]
 
@@ -33,16 +43,20 @@ def build_parser(command=None):
         the others get a placeholder carrying their help line.  None registers
         every sub-command.
     """
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="terradyn",
         description="Resistive force theory (RFT) for granular media and dry cohesive powders.",
     )
     parser.add_argument("--version", action="version", version=f"terradyn {__version__}")
-    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers = parser.add_subparsers(
+        dest="command", metavar="COMMAND", parser_class=OneLineParser
+    )
     for name, (module_name, help_line) in commands.COMMANDS.items():
         if command is None or name == command:
             module = importlib.import_module(f"{commands.__name__}.{module_name}")
             module.register(subparsers)
+            if name in commands.SIZED_COMMANDS:
+                add_memory_budget_option(subparsers.choices[name])
         else:
             subparsers.add_parser(name, help=help_line, add_help=False)
     return parser
@@ -57,24 +71,98 @@ def _command_of(argv):
     return ""
 
 
+def _os_message(error):
+    """One line for an ``OSError``: the path(s) it names and the reason."""
+    reason = error.strerror or str(error) or type(error).__name__
+    paths = [str(p) for p in (error.filename, error.filename2) if p is not None]
+    if not paths:
+        return str(error) or reason
+    return f"{' -> '.join(paths)}: {reason}"
+
+
+def _one_line(error):
+    text = str(error)
+    message = text.splitlines()[0] if text.strip() else type(error).__name__
+    return cli_message(message)
+
+
+@contextlib.contextmanager
+def _memory_budget(args):
+    """Set the memory budget of ``--memory-budget-gb`` for this run (and for the
+    worker processes it starts, which inherit the environment)."""
+    budget = getattr(args, "memory_budget_gb", None)
+    if budget is None:
+        yield
+        return
+    previous = os.environ.get(BUDGET_VARIABLE)
+    os.environ[BUDGET_VARIABLE] = repr(float(budget))
+    try:
+        yield
+    finally:
+        if previous is None:
+            os.environ.pop(BUDGET_VARIABLE, None)
+        else:
+            os.environ[BUDGET_VARIABLE] = previous
+
+
+def _quiet_broken_pipe():
+    """The reader of stdout went away (``terradyn materials | head -1``): point
+    stdout at devnull so that the final flush at exit does not fail again (the
+    recipe of the Python documentation, "Note on SIGPIPE")."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # stdout is not a real file (tests)
+        pass
+
+
 def main(argv=None):
-    """Run the command line; returns the exit code."""
+    """Run the command line; returns the exit code.
+
+    Every expected failure is one line on stderr, ``terradyn: error: ...``,
+    naming the option or file, with exit code 2: a bad option or value, a bad
+    input file, a size over the memory budget, an operating-system error
+    (``OSError``: missing, unreadable or unwritable path, full disk, unreachable
+    scheduler), ``MemoryError``, ``RecursionError`` and a solver that failed
+    (:class:`terradyn.checks.SolverError`).  Ctrl-C exits with 130; a closed
+    output pipe (``| head``) ends the run quietly with exit code 1.
+    """
     argv = sys.argv[1:] if argv is None else list(argv)
-    parser = build_parser(_command_of(argv))
-    args = parser.parse_args(argv)
+    command = _command_of(argv)
+    parser = build_parser(command)
+    try:
+        args = parser.parse_args(join_negative_values(parser, argv, command))
+        check_finite_numbers(parser, command, args)
+    except SystemExit as stop:  # a parse error (one line, printed) or --help / --version
+        return 0 if stop.code is None else stop.code
     if getattr(args, "handler", None) is None:
         parser.print_help()
         return 0
+    prefix = "terradyn: error: "
     try:
-        code = args.handler(args)
-    except (CommandError, ValueError, TypeError, FileNotFoundError, IsADirectoryError) as error:
-        message = str(error).splitlines()[0] if str(error) else type(error).__name__
-        print(f"terradyn: error: {message}", file=sys.stderr)
-        return 2
+        with _memory_budget(args):
+            code = args.handler(args)
     except KeyboardInterrupt:
         print("terradyn: interrupted", file=sys.stderr)
         return 130
-    return 0 if code is None else int(code)
+    except BrokenPipeError:
+        _quiet_broken_pipe()
+        return 1
+    except (CommandError, ValueError, TypeError, SolverError) as error:
+        message = _one_line(error)
+    except OSError as error:
+        message = cli_message(_os_message(error).splitlines()[0])
+    except MemoryError:
+        message = (
+            f"{command}: out of memory; use smaller sizes (the memory budget, "
+            "--memory-budget-gb, is checked for the sizes it knows)"
+        )
+    except RecursionError:
+        message = f"{command}: input nested too deeply (recursion limit reached)"
+    else:
+        return 0 if code is None else int(code)
+    print(prefix + message, file=sys.stderr)
+    return 2
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import NonlinearConstraint, differential_evolution
 
-from terradyn.checks import check_choice
+from terradyn.checks import SolverError, check_choice
 from terradyn.design.families import FootpadFamily
 from terradyn.design.kernel import submersion_of, translation_force_curves
 from terradyn.kinematics import direction_from_intrusion_angle
@@ -186,6 +186,11 @@ def optimize(
     -------
     OptimizationResult
 
+    Raises
+    ------
+    terradyn.checks.SolverError
+        If no shape found meets ``area_budget``.
+
     Examples
     --------
     >>> import terradyn as td
@@ -274,6 +279,12 @@ def optimize(
     best = np.asarray(solution.x, dtype=float)
     value, area = evaluate(family, material, best[None, :], **options)
     value, area = float(value[0]), float(area[0])
+    if area_budget is not None and not area <= area_budget * (1 + 1e-9):
+        raise SolverError(
+            f"area_budget: no shape found with a contact area within {area_budget:.4g} m^2 "
+            f"(the optimiser's best has {area:.4g} m^2: "
+            f"{solution.message})"
+        )
     if grid_index >= 0:
         reference = float(grid_value[grid_index])
         improvement = value / reference - 1.0 if reference != 0 else float("nan")

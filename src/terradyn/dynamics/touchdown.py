@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from terradyn.checks import positive
+from terradyn.checks import SolverError, positive
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.forces3d import element_stresses_3d
 from terradyn.geometry.elements import Elements
@@ -248,7 +248,7 @@ def _integrate(ground, mass, gravity, state, t0, max_time, crush_force, rtol):
         dense_output=True, rtol=rtol, atol=1e-12,
     )  # fmt: skip
     if solution.status == -1:
-        raise RuntimeError(f"touchdown: integration failed ({solution.message})")
+        raise SolverError(f"touchdown: integration failed ({solution.message})")
     end = solution.t[-1]
     times = np.union1d(np.linspace(t0, end, _SAMPLES), solution.t)
     states = solution.sol(times).T

@@ -34,6 +34,7 @@ from pathlib import Path
 
 from terradyn.checks import check_choice
 from terradyn.io.atomic import write_text_atomic
+from terradyn.io.text import loads_strict, read_text_strict
 from terradyn.laws import LAW_KINDS
 from terradyn.material import EARTH_GRAVITY, Material
 
@@ -75,6 +76,33 @@ FIELDS = (
     *(key for key, _, _ in _OPTIONAL_FIELDS),
     *_LEGACY_KEYS,
 )  # fmt: skip
+
+
+def _unit_scale(law_kind, component, units):
+    """The factor of a coefficient to N/m^3 (3D-RFT: only ``xi`` carries a unit)."""
+    if law_kind == "rft3d" and component != "xi":
+        return 1.0
+    return STRESS_GRADIENT_UNITS[units]
+
+
+def _check_table_size(coefficients, source):
+    """Refuse harmonics whose coefficient table exceeds the memory budget."""
+    from terradyn.laws.fourier import parse_term
+    from terradyn.memory import check_size
+
+    names = [f"{c}[{key}]" for c, entries in coefficients.items() for key in entries]
+    try:
+        parsed = [parse_term(name) for name in names]
+    except ValueError:
+        return  # the law itself names the bad term
+    if parsed:
+        size_m = max(abs(m) for _, m, _ in parsed)
+        size_n = max(abs(n) for _, _, n in parsed)
+        check_size(
+            16.0 * (2 * size_m + 1) * (2 * size_n + 1),
+            name=f"{source}: field 'coefficients'",
+            what=f"harmonics up to m = {size_m}, n = {size_n}",
+        )
 
 
 def material_from_dict(data, *, source="material"):
@@ -126,6 +154,15 @@ def material_from_dict(data, *, source="material"):
                 _fail(source, f"{where}: expected a number, got {value!r}")
             if not math.isfinite(value):
                 _fail(source, f"{where}: not finite ({value!r})")
+            scaled = value * _unit_scale(law_kind, component, units)
+            if not math.isfinite(scaled):
+                _fail(
+                    source,
+                    f"{where}: {value!r} {units} is not finite in N/m^3 ({scaled}); "
+                    "expected a finite coefficient",
+                )
+    if law_kind == "fourier2d":
+        _check_table_size(coefficients, source)
     gravity = data.get("gravity_m_s2", EARTH_GRAVITY)
     if (
         isinstance(gravity, bool)
@@ -190,6 +227,10 @@ def material_to_dict(material, *, units="N/cm^3"):
 def read_material(path):
     """Read a material JSON file.
 
+    The file is UTF-8 (a byte-order mark is accepted); a key given twice in
+    one object, a coefficient that is not finite in N/m^3 and harmonics whose
+    table exceeds the memory budget (:mod:`terradyn.memory`) are refused.
+
     Raises
     ------
     MaterialFileError
@@ -199,13 +240,12 @@ def read_material(path):
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_text_strict(path, error=MaterialFileError)
     except FileNotFoundError:
         raise FileNotFoundError(f"material file {path} does not exist") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as error:
-        _fail(path, f"not valid JSON ({error.msg} at line {error.lineno})")
+    except IsADirectoryError:
+        raise MaterialFileError(f"{path}: is a folder; expected a material JSON file") from None
+    data = loads_strict(text, source=str(path), error=MaterialFileError, constants=True)
     return material_from_dict(data, source=str(path))
 
 

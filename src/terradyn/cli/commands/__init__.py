@@ -26,3 +26,9 @@ COMMANDS = {
     "sweep": ("sweep", "sweep a footpad family (chunked, resumable, parallel)"),
     "validate": ("validate", "compare a measured force-depth curve with the RFT prediction"),
 }
+
+#: the commands that allocate by size: they take ``--memory-budget-gb``
+SIZED_COMMANDS = (
+    "fit", "force", "land", "optimize", "plot-law", "simulate-experiment", "study", "sweep",
+    "validate",
+)  # fmt: skip

@@ -13,6 +13,7 @@ import sys
 
 import numpy as np
 
+from terradyn.cli.options import OneLineParser, count, number_list
 from terradyn.conventions import CM
 
 __all__ = [
@@ -24,7 +25,7 @@ __all__ = [
 ]
 
 
-class _StrictParser(argparse.ArgumentParser):
+class _StrictParser(OneLineParser):
     """A sub-command parser whose errors are one line and exit 2."""
 
     def parse_known_args(self, args=None, namespace=None):
@@ -32,10 +33,6 @@ class _StrictParser(argparse.ArgumentParser):
         if extras:
             self.error(f"unrecognized arguments: {' '.join(extras)}")
         return namespace, extras
-
-    def error(self, message):
-        sys.stderr.write(f"terradyn: error: {self.prog.split()[-1]}: {message}\n")
-        raise SystemExit(2)
 
 
 def add_strict_parser(subparsers, name, **kwargs):
@@ -50,14 +47,9 @@ def add_strict_parser(subparsers, name, **kwargs):
 
 def _number_list(text, name):
     try:
-        values = [float(part) for part in str(text).replace(" ", "").split(",") if part]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected comma-separated numbers, got {text!r}"
-        ) from None
-    if not values or not np.all(np.isfinite(values)):
-        raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
-    return values
+        return number_list(text, option=name)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error).split(": ", 1)[-1]) from None
 
 
 def angle_list(text):
@@ -100,18 +92,17 @@ def pin(text):
         raise argparse.ArgumentTypeError(
             f"expected X_CM:DEPTH_CM such as 3:1.5, got {text!r}"
         ) from None
+    if not (np.isfinite(x) and np.isfinite(depth)):
+        raise argparse.ArgumentTypeError(f"expected finite X_CM:DEPTH_CM, got {text!r}")
     return x, depth
 
 
 def positive_int(name):
     def parse(text):
         try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-        if value < 1:
-            raise argparse.ArgumentTypeError(f"expected a positive integer, got {value}")
-        return value
+            return count(text, option=name)
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error).split(": ", 1)[-1]) from None
 
     return parse
 
@@ -186,8 +177,8 @@ def add_intrusion_options(parser, *, intrusion_angles_deg="20,45,90"):
         "--intrusion-angles-deg",
         type=angle_list,
         default=angle_list(intrusion_angles_deg),
-        help=f"intrusion angles [deg], comma-separated (default {intrusion_angles_deg}); a "
-        "list that starts with a negative angle is written --intrusion-angles-deg=-30,45",
+        help=f"intrusion angles [deg], comma-separated (default {intrusion_angles_deg}), "
+        "e.g. -30,45",
     )
     parser.add_argument(
         "--depth-cm",
@@ -231,3 +222,104 @@ def progress_bar(label):
             bar.close()
 
     return update
+
+
+#: working memory per element of a shape being evaluated [bytes] (dense bottom
+#: curve, element arrays, shadowing), and per depth sample and angle
+_BYTES_PER_ELEMENT = 256
+_BYTES_PER_DEPTH = 64
+#: bytes per shape and angle of a sweep's table
+_BYTES_PER_ROW = 128
+
+
+def check_design_size(family, args, *, shapes_at_once):
+    """Refuse design sizes whose estimated memory exceeds the budget, naming the
+    option that contributes most (:mod:`terradyn.memory`).
+
+    ``shapes_at_once``: shapes evaluated together (a chunk times the workers,
+    a population); the whole family's table counts too for a sweep.
+    """
+    from terradyn.memory import check_size
+
+    angles = len(args.intrusion_angles_deg)
+    parts = {
+        "--elements": float(shapes_at_once) * family.n_elements * _BYTES_PER_ELEMENT,
+        "--depth-samples": float(shapes_at_once) * angles * args.depth_samples * _BYTES_PER_DEPTH,
+        "--columns-cm/--levels-cm": float(family.size) * angles * _BYTES_PER_ROW,
+    }
+    name = max(parts, key=parts.get)
+    check_size(
+        sum(parts.values()),
+        name=name,
+        what=f"{shapes_at_once} shapes at once of {family.n_elements} elements, "
+        f"{args.depth_samples} depths, {angles} angles, {family.size} shapes",
+    )
+
+
+def _timeout(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not np.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text}")
+    return value
+
+
+#: seconds to wait for a scheduler to answer (Dask's own default is 30 s)
+DEFAULT_SCHEDULER_TIMEOUT = 5.0
+
+
+def add_scheduler_options(parser):
+    """``--scheduler ADDRESS`` and ``--scheduler-timeout-s``."""
+    parser.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="Dask distributed scheduler address, e.g. tcp://host:8786",
+    )
+    parser.add_argument(
+        "--scheduler-timeout-s",
+        type=_timeout,
+        default=DEFAULT_SCHEDULER_TIMEOUT,
+        help=f"seconds to wait for the scheduler to answer (default {DEFAULT_SCHEDULER_TIMEOUT:g})",
+    )
+
+
+async def _identity(address, timeout):
+    from distributed.comm import connect
+
+    comm = await connect(address, timeout=timeout)
+    try:
+        await comm.write({"op": "identity"})
+        answer = await comm.read()
+    finally:
+        comm.abort()
+    if not isinstance(answer, dict) or "type" not in answer:
+        raise ValueError("the answer is not a Dask scheduler's")
+
+
+def check_scheduler(address, *, timeout):
+    """Refuse an unreachable ``--scheduler`` before anything is computed or written:
+    a Dask scheduler must answer at ``address`` within ``timeout`` [s]; Dask's own
+    connect timeout is set to ``timeout`` for the run too."""
+    if address is None:
+        return
+    import asyncio
+
+    import dask
+
+    from terradyn.cli.errors import CommandError
+
+    dask.config.set({"distributed.comm.timeouts.connect": f"{timeout}s"})
+    try:
+        asyncio.run(asyncio.wait_for(_identity(str(address), timeout), timeout))
+    except Exception as error:  # refused, timed out, not a Dask scheduler, bad address
+        if isinstance(error, MemoryError | asyncio.TimeoutError):
+            reason = "no answer in Dask's protocol"
+        else:
+            reason = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise CommandError(
+            f"--scheduler: cannot connect to a Dask scheduler at {address} within "
+            f"{timeout:g} s ({reason}); check the address, or raise --scheduler-timeout-s"
+        ) from None

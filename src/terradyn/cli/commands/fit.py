@@ -52,7 +52,12 @@ def register(subparsers):
         default=DEFAULT_STEADY_FRACTION,
         help="steady part of horizontal drags",
     )
-    parser.add_argument("--bootstrap", type=int, default=1000, help="bootstrap resamples")
+    parser.add_argument(
+        "--bootstrap",
+        type=int,
+        default=1000,
+        help="bootstrap resamples",
+    )
     parser.add_argument("--seed", type=int, default=0, help="bootstrap seed")
     parser.add_argument(
         "--nan", choices=experiments.NAN_POLICIES, default="drop", help="rows with missing values"
@@ -73,7 +78,29 @@ def _terms(text):
         else:
             current += char
     names.append(current)
-    return [name.strip() for name in names if name.strip()]
+    names = [name.strip() for name in names]
+    if not all(names):
+        raise ValueError(f"--terms: empty item in {text!r}; expected names such as A[0,0],B[0,1]")
+    _check_terms_size(names)
+    return names
+
+
+def _check_terms_size(names):
+    """The harmonic table of the terms against the memory budget."""
+    from terradyn.laws.fourier import parse_term
+    from terradyn.memory import check_size
+
+    try:
+        parsed = [parse_term(name) for name in names]
+    except ValueError as error:
+        raise ValueError(f"--terms: {error}") from None
+    size_m = max(abs(m) for _, m, _ in parsed)
+    size_n = max(abs(n) for _, _, n in parsed)
+    check_size(
+        16.0 * (2 * size_m + 1) * (2 * size_n + 1),
+        name="--terms",
+        what=f"harmonics up to m = {size_m}, n = {size_n}",
+    )
 
 
 def _summary(fit):
@@ -127,6 +154,7 @@ def _write_report(folder, data, table, fit, settings):
 
 
 def run(args):
+    terms = _terms(args.terms)  # checked before the data are read
     output = Path(args.output)
     if output.is_dir():
         raise ValueError(f"-o/--output: {output} is a folder; expected a .json file path")
@@ -142,9 +170,7 @@ def run(args):
         "subtract_rod": True,
     }
     table = fitting.alpha_table(data, **settings)
-    fit = fitting.fit_law(
-        table, _terms(args.terms), bootstrap=args.bootstrap, seed=args.seed, name=args.name
-    )
+    fit = fitting.fit_law(table, terms, bootstrap=args.bootstrap, seed=args.seed, name=args.name)
     if args.report:
         with report_folder(args.report) as folder:
             _write_report(folder, data, table, fit, settings)

@@ -10,11 +10,18 @@ from pathlib import Path
 import numpy as np
 
 from terradyn import geometry, materials
+from terradyn.checks import SolverError
 from terradyn.cli.errors import CommandError
+from terradyn.cli.options import count_type
 from terradyn.conventions import CM
 from terradyn.io.atomic import write_text_atomic
 from terradyn.io.shapes import read_points
+from terradyn.memory import check_size
 from terradyn.translation import force_vs_depth
+
+#: working memory of one depth sample (history, CSV text) and one element [bytes]
+_BYTES_PER_STEP = 256
+_BYTES_PER_ELEMENT = 2048
 
 #: built-in shapes, sizes in cm (the plate is the powder study's 2.5 cm plate)
 SHAPES = {
@@ -75,7 +82,7 @@ def register(subparsers):
     )
     parser.add_argument(
         "--elements",
-        type=int,
+        type=count_type("--elements"),
         default=None,
         help="for a CSV shape: resample to this many elements",
     )
@@ -98,7 +105,9 @@ def register(subparsers):
     )
     parser.add_argument("--depth-cm", type=float, default=5.0, help="final depth [cm] (> 0)")
     parser.add_argument("--width-cm", type=float, default=1.0, help="out-of-plane width [cm]")
-    parser.add_argument("--steps", type=int, default=101, help="number of depths from 0")
+    parser.add_argument(
+        "--steps", type=count_type("--steps"), default=101, help="number of depths from 0"
+    )
     parser.add_argument("--no-shadowing", action="store_true", help="switch shadowing off")
     parser.add_argument("-o", "--output", required=True, help="output CSV file")
     parser.add_argument("--plot", default=None, help="also write a PNG figure here")
@@ -120,6 +129,11 @@ def run(args):
         raise CommandError(f"--width-cm: expected a positive width, got {args.width_cm:g}")
     if args.steps < 2:
         raise CommandError(f"--steps: expected at least 2, got {args.steps}")
+    check_size(
+        _BYTES_PER_STEP * float(args.steps) + _BYTES_PER_ELEMENT * float(args.elements or 0),
+        name="--steps" if args.steps >= (args.elements or 0) else "--elements",
+        what=f"{args.steps} depths, {args.elements or 'the shape'}'s elements",
+    )
     output = Path(args.output)
     if output.is_dir():
         raise CommandError(f"-o: {output} is a folder; expected a CSV file path")
@@ -138,6 +152,11 @@ def run(args):
     history = force_vs_depth(
         body, material, gamma=gamma, depths=depths, shadowing=not args.no_shadowing
     )
+    if not (np.isfinite(history.force).all() and np.isfinite(history.moment).all()):
+        raise SolverError(
+            "force: the forces overflow (not finite); check the sizes: --depth-cm, "
+            "--width-cm, the shape and the material's coefficients"
+        )
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["depth_m", "fx_N", "fz_N", "moment_N_m", "submerged_area_m2"])

@@ -12,7 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from terradyn import geometry, materials
-from terradyn.cli.errors import CommandError
+from terradyn.checks import SolverError
+from terradyn.cli.errors import CommandError, cli_message
+from terradyn.cli.options import number_list
 from terradyn.conventions import CM
 from terradyn.dynamics import LanderLeg, touchdown
 from terradyn.gravity import surface_gravity
@@ -47,14 +49,9 @@ TABLE_COLUMNS = (
 
 def _numbers(text):
     try:
-        values = [float(item) for item in text.split(",") if item.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected comma-separated numbers, got {text!r}"
-        ) from None
-    if not values:
-        raise argparse.ArgumentTypeError("expected at least one number")
-    return values
+        return number_list(text, option="list")
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error).split(": ", 1)[-1]) from None
 
 
 def register(subparsers):
@@ -239,14 +236,19 @@ def _leg(args, pad):
 def _land(args, pad, material, gravity, speed, caught):
     with warnings.catch_warnings(record=True) as records:
         warnings.simplefilter("always")
-        result = touchdown(
-            _leg(args, pad),
-            material,
-            velocity=_velocity(speed, args.angle_deg),
-            gravity=gravity,
-            inertia=args.inertia,
-        )
-    caught.extend(str(record.message) for record in records)
+        try:
+            result = touchdown(
+                _leg(args, pad),
+                material,
+                velocity=_velocity(speed, args.angle_deg),
+                gravity=gravity,
+                inertia=args.inertia,
+            )
+        except SolverError as error:
+            raise CommandError(
+                f"--speed-m-per-s {speed:g}: {error}; check the speed, --mass-kg and the pad"
+            ) from None
+    caught.extend(cli_message(str(record.message)) for record in records)
     return result
 
 
@@ -329,11 +331,11 @@ def _run_compare(args):
         pads.append((_profile_pad(path, args), f"{path.stem} ({args.profile_mode})"))
     if not pads:
         raise CommandError("--compare: give footpads with --diameters-cm and/or --profile-csv")
-    gravities = [
-        (name.strip(), surface_gravity(name)) for name in args.gravities.split(",") if name.strip()
-    ]
-    if not gravities:
-        raise CommandError("--gravities: expected at least one name or value")
+    names = [name.strip() for name in args.gravities.split(",")]
+    if not all(names):
+        raise CommandError(f"--gravities: empty item in {args.gravities!r}; expected names or "
+                           "values such as earth,mars,3.7")  # fmt: skip
+    gravities = [(name, surface_gravity(name)) for name in names]
     speeds = args.speeds_m_per_s or [args.speed_m_per_s]
     material = _material(args)
     from tqdm import tqdm

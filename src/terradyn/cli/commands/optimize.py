@@ -6,15 +6,21 @@ import json
 
 import numpy as np
 
+from terradyn.checks import SolverError
 from terradyn.cli.commands._design_options import (
     add_family_options,
     add_intrusion_options,
     add_strict_parser,
+    check_design_size,
     family_from_args,
     positive_cm,
     positive_int,
 )
+from terradyn.cli.errors import CommandError
 from terradyn.conventions import CM
+
+#: shapes of the grid evaluated at once (terradyn.design.optimisation)
+_GRID_BATCH = 4096
 
 
 def register(subparsers):
@@ -63,20 +69,30 @@ def run(args):
     from terradyn.io.atomic import write_text_atomic
 
     family = family_from_args(args)
+    check_design_size(
+        family, args, shapes_at_once=max(args.population_size * family.n_free, _GRID_BATCH)
+    )
     material = materials.resolve(args.material, argument="--material")
     budget = None if args.area_budget_cm2 is None else args.area_budget_cm2 * 1e-4
-    result = optimize(
-        family,
-        material,
-        intrusion_angles=tuple(np.radians(args.intrusion_angles_deg)),
-        metric=args.metric,
-        area_budget=budget,
-        max_depth=args.depth_cm * CM,
-        n_depths=args.depth_samples,
-        seed=args.seed,
-        max_iterations=args.max_iterations,
-        population_size=args.population_size,
-    )
+    try:
+        result = optimize(
+            family,
+            material,
+            intrusion_angles=tuple(np.radians(args.intrusion_angles_deg)),
+            metric=args.metric,
+            area_budget=budget,
+            max_depth=args.depth_cm * CM,
+            n_depths=args.depth_samples,
+            seed=args.seed,
+            max_iterations=args.max_iterations,
+            population_size=args.population_size,
+        )
+    except SolverError as error:
+        if args.area_budget_cm2 is None:
+            raise
+        raise CommandError(
+            f"--area-budget-cm2 {args.area_budget_cm2:g}: {str(error).split(': ', 1)[-1]}"
+        ) from None
     unit, scale = ("N", 1.0) if args.metric == "force" else ("kPa", 1e3)
     depths = ", ".join(f"{d / CM:.3f}" for d in result.control_depths)
     grid = ", ".join(f"{d / CM:g}" for d in result.grid_control_depths)

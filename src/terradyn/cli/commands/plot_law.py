@@ -6,6 +6,11 @@ from pathlib import Path
 
 from terradyn import materials
 from terradyn.cli.errors import CommandError
+from terradyn.cli.options import count_type
+from terradyn.memory import check_size
+
+#: working memory per grid point (angles, both alphas, the figure's mesh) [bytes]
+_BYTES_PER_POINT = 400
 
 
 def register(subparsers):
@@ -22,13 +27,20 @@ def register(subparsers):
         help="preset name or material JSON file (default li2013-generic)",
     )
     parser.add_argument("-o", "--output", required=True, help="output PNG file")
-    parser.add_argument("--resolution", type=int, default=91, help="grid points per axis")
+    parser.add_argument(
+        "--resolution", type=count_type("--resolution"), default=91, help="grid points per axis"
+    )
     parser.set_defaults(handler=run)
 
 
 def run(args):
     if args.resolution < 2:
         raise CommandError(f"--resolution: expected at least 2, got {args.resolution}")
+    check_size(
+        _BYTES_PER_POINT * float(args.resolution) ** 2,
+        name="--resolution",
+        what=f"{args.resolution} x {args.resolution} grid points",
+    )
     if Path(args.output).is_dir():
         raise CommandError(f"-o: {args.output} is a folder; expected a PNG file path")
     material = materials.resolve(args.material, argument="MATERIAL")

@@ -8,17 +8,34 @@ from pathlib import Path
 
 from terradyn import experiments, materials
 from terradyn.cli.lawarg import progress
+from terradyn.cli.options import count_type, number_list
 from terradyn.conventions import CM
 
 
 def _angles(text, option):
-    try:
-        values = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise ValueError(f"{option}: expected comma-separated degrees, got {text!r}") from None
-    if not values:
-        raise ValueError(f"{option}: expected at least one angle")
-    return tuple(math.radians(v) for v in values)
+    return tuple(math.radians(v) for v in number_list(text, option=option, unit="deg"))
+
+
+#: the longest trial of the protocol [s] (a 17 cm container at 1 cm/s, with margin)
+_TRIAL_SECONDS = 30.0
+
+
+def _check_size(args):
+    """The logged samples of every trial against the memory budget."""
+    from terradyn.memory import check_size
+
+    rate = args.output_rate_hz
+    if not math.isfinite(rate) or rate <= 0:
+        raise ValueError(f"--output-rate-hz: expected a positive rate [Hz], got {rate}")
+    cells = len(_angles(args.attack_angles_deg, "--attack-angles-deg")) * len(
+        _angles(args.intrusion_angles_deg, "--intrusion-angles-deg")
+    )
+    samples = float(cells) * (args.repeats + 1) * _TRIAL_SECONDS * rate
+    check_size(
+        samples * 8 * 16,
+        name="--output-rate-hz" if rate > 1e4 else "--repeats",
+        what=f"{cells} cells x {args.repeats} repeats at {rate:g} Hz",
+    )
 
 
 def register(subparsers):
@@ -40,7 +57,9 @@ def register(subparsers):
         help="attack angles (write --attack-angles-deg=-60,... when the list starts with a minus)",
     )
     parser.add_argument("--intrusion-angles-deg", default="0,30,60,90", help="intrusion angles")
-    parser.add_argument("--repeats", type=int, default=3, help="plate trials per cell")
+    parser.add_argument(
+        "--repeats", type=count_type("--repeats"), default=3, help="plate trials per cell"
+    )
     parser.add_argument(
         "--cohesive-offset-pa",
         type=float,
@@ -63,6 +82,7 @@ def register(subparsers):
 
 def run(args):
     law = materials.resolve(args.material, argument="MATERIAL")
+    _check_size(args)
     output = Path(args.output)
     if output.exists() and not args.overwrite and (not output.is_dir() or any(output.iterdir())):
         raise ValueError(f"-o/--output: {output} exists and is not empty (use --overwrite)")

@@ -4,7 +4,13 @@ from __future__ import annotations
 
 import sys
 
-from terradyn.cli.commands._design_options import add_strict_parser, positive_int, progress_bar
+from terradyn.cli.commands._design_options import (
+    add_scheduler_options,
+    add_strict_parser,
+    check_scheduler,
+    positive_int,
+    progress_bar,
+)
 
 
 def register(subparsers):
@@ -35,12 +41,7 @@ def register(subparsers):
         default=1,
         help="local worker processes for the sweeps (default 1)",
     )
-    parser.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDRESS",
-        help="Dask distributed scheduler address for the sweeps, e.g. tcp://host:8786",
-    )
+    add_scheduler_options(parser)
     parser.add_argument(
         "--top",
         type=positive_int("--top"),
@@ -64,6 +65,7 @@ def run(args):
             bars[stage] = progress_bar(stage)
         bars[stage](done, total)
 
+    check_scheduler(args.scheduler, timeout=args.scheduler_timeout_s)
     print("terradyn study: running ...", file=sys.stderr)
     result = run_study(
         args.output,

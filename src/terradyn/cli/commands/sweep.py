@@ -12,12 +12,16 @@ import numpy as np
 from terradyn.cli.commands._design_options import (
     add_family_options,
     add_intrusion_options,
+    add_scheduler_options,
     add_strict_parser,
+    check_design_size,
+    check_scheduler,
     family_from_args,
     positive_int,
     progress_bar,
 )
 from terradyn.conventions import CM
+from terradyn.io.sweep_store import DEFAULT_CHUNK_SIZE
 
 
 def register(subparsers):
@@ -42,12 +46,7 @@ def register(subparsers):
         default=1,
         help="local worker processes (default 1)",
     )
-    parser.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDRESS",
-        help="Dask distributed scheduler address, e.g. tcp://host:8786",
-    )
+    add_scheduler_options(parser)
     parser.add_argument(
         "--chunk-size",
         type=positive_int("--chunk-size"),
@@ -69,6 +68,9 @@ def run(args):
     from terradyn.design import SweepSpec, extremes, sweep
 
     family = family_from_args(args)
+    chunk = min(family.size, args.chunk_size or DEFAULT_CHUNK_SIZE)
+    check_design_size(family, args, shapes_at_once=chunk * args.workers)
+    check_scheduler(args.scheduler, timeout=args.scheduler_timeout_s)
     material = materials.resolve(args.material, argument="--material")
     spec = SweepSpec(
         family,

@@ -9,10 +9,12 @@ import math
 
 from terradyn import geometry, materials
 from terradyn.cli.lawarg import report_folder
+from terradyn.cli.options import count_type
 from terradyn.conventions import CM
 from terradyn.experiments.curves import read_force_curve
 from terradyn.fitting.validation import validate_forces
 from terradyn.io.shapes import read_points
+from terradyn.memory import check_size
 
 
 def register(subparsers):
@@ -34,7 +36,10 @@ def register(subparsers):
     shape.add_argument("--plate-length-cm", type=float, help="a flat plate of this length")
     parser.add_argument("--closed", action="store_true", help="--shape-csv is a closed outline")
     parser.add_argument(
-        "--elements", type=int, default=60, help="elements the --shape-csv body is cut into"
+        "--elements",
+        type=count_type("--elements"),
+        default=60,
+        help="elements the --shape-csv body is cut into",
     )
     parser.add_argument(
         "--attack-angle-deg", type=float, default=0.0, help="attack angle of the plate"
@@ -53,9 +58,8 @@ def _body(args):
             width=width,
             attack_angle=math.radians(args.attack_angle_deg),
         )
+    check_size(2048.0 * args.elements, name="--elements", what=f"{args.elements} elements")
     points = read_points(args.shape_csv)
-    if args.elements < 1:
-        raise ValueError(f"--elements: expected a positive count, got {args.elements}")
     builder = geometry.outline if args.closed else geometry.polyline
     return builder(points, width=width, n_elements=args.elements)
 
