@@ -65,6 +65,11 @@ def run(args):
             bars[stage] = progress_bar(stage)
         bars[stage](done, total)
 
+    from terradyn import materials
+
+    # refused before anything runs, naming the option
+    materials.resolve(args.material, argument="--material")
+    materials.resolve(args.comparison, argument="--comparison")
     check_scheduler(args.scheduler, timeout=args.scheduler_timeout_s)
     print("terradyn study: running ...", file=sys.stderr)
     result = run_study(
