@@ -8,18 +8,35 @@ from pathlib import Path
 
 from terradyn import experiments, materials
 from terradyn.cli.lawarg import material_input, progress
+from terradyn.cli.options import count_type, number_list
 from terradyn.conventions import CM
 from terradyn.io.outputs import OutputError, check_outputs, folder_content
 
 
 def _angles(text, option):
-    try:
-        values = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise ValueError(f"{option}: expected comma-separated degrees, got {text!r}") from None
-    if not values:
-        raise ValueError(f"{option}: expected at least one angle")
-    return tuple(math.radians(v) for v in values)
+    return tuple(math.radians(v) for v in number_list(text, option=option, unit="deg"))
+
+
+#: the longest trial of the protocol [s] (a 17 cm container at 1 cm/s, with margin)
+_TRIAL_SECONDS = 30.0
+
+
+def _check_size(args):
+    """The logged samples of every trial against the memory budget."""
+    from terradyn.memory import check_size
+
+    rate = args.output_rate_hz
+    if not math.isfinite(rate) or rate <= 0:
+        raise ValueError(f"--output-rate-hz: expected a positive rate [Hz], got {rate}")
+    cells = len(_angles(args.attack_angles_deg, "--attack-angles-deg")) * len(
+        _angles(args.intrusion_angles_deg, "--intrusion-angles-deg")
+    )
+    samples = float(cells) * (args.repeats + 1) * _TRIAL_SECONDS * rate
+    check_size(
+        samples * 8 * 16,
+        name="--output-rate-hz" if rate > 1e4 else "--repeats",
+        what=f"{cells} cells x {args.repeats} repeats at {rate:g} Hz",
+    )
 
 
 def register(subparsers):
@@ -46,7 +63,9 @@ def register(subparsers):
         help="intrusion angles in [-90, 90] (negative: extraction, the plate pulled up; write "
         "--intrusion-angles-deg=-45,... when the list starts with a minus)",
     )
-    parser.add_argument("--repeats", type=int, default=3, help="plate trials per cell")
+    parser.add_argument(
+        "--repeats", type=count_type("--repeats"), default=3, help="plate trials per cell"
+    )
     parser.add_argument(
         "--cohesive-offset-pa",
         type=float,
@@ -68,6 +87,8 @@ def register(subparsers):
 
 
 def run(args):
+    law = materials.resolve(args.material, argument="MATERIAL")
+    _check_size(args)
     output = Path(args.output)
     check_outputs({"-o/--output": output}, {"MATERIAL": material_input(args.material)})
     if output.exists() and not output.is_dir():
@@ -77,7 +98,6 @@ def run(args):
         )
     if output.exists() and not args.overwrite and folder_content(output):
         raise ValueError(f"-o/--output: {output} exists and is not empty (use --overwrite)")
-    law = materials.resolve(args.material, argument="MATERIAL")
     protocol = experiments.StudyProtocol(
         attack_angles=_angles(args.attack_angles_deg, "--attack-angles-deg"),
         intrusion_angles=_angles(args.intrusion_angles_deg, "--intrusion-angles-deg"),

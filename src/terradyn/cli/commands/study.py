@@ -5,7 +5,9 @@ from __future__ import annotations
 import sys
 
 from terradyn.cli.commands._design_options import (
+    add_scheduler_options,
     add_strict_parser,
+    check_scheduler,
     positive_int,
     progress_bar,
     warnings_as_lines,
@@ -40,12 +42,7 @@ def register(subparsers):
         default=1,
         help="local worker processes for the sweeps (default 1)",
     )
-    parser.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDRESS",
-        help="Dask distributed scheduler address for the sweeps, e.g. tcp://host:8786",
-    )
+    add_scheduler_options(parser)
     parser.add_argument(
         "--top",
         type=positive_int("--top"),
@@ -80,6 +77,12 @@ def run(args):
             bars[stage] = progress_bar(stage)
         bars[stage](done, total)
 
+    from terradyn import materials
+
+    # refused before anything runs, naming the option
+    materials.resolve(args.material, argument="--material")
+    materials.resolve(args.comparison, argument="--comparison")
+    check_scheduler(args.scheduler, timeout=args.scheduler_timeout_s)
     print("terradyn study: running ...", file=sys.stderr)
     with warnings_as_lines(ChunkRecomputedWarning):
         result = run_study(
