@@ -70,11 +70,6 @@ def test_full_disk_is_one_line(capsys, tmp_path, monkeypatch):
     assert list(tmp_path.iterdir()) == []
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the atomic writer (io/atomic.py, helper 'files') does not attach the path to "
-    "an OSError raised while writing (ENOSPC carries none)",
-)
 def test_full_disk_names_the_output(capsys, tmp_path, monkeypatch):
     _full_disk(monkeypatch)
     code, _, err = run(capsys, "force", "-o", tmp_path / "out.csv")

@@ -16,7 +16,10 @@ def atomic_path(path):
 
     On an exception the temporary file is removed and ``path`` is untouched.
     The temporary file is flushed to disk (fsync) before the move, so that
-    after a crash ``path`` holds either the old or the whole new content.
+    after a crash ``path`` holds either the old or the whole new content.  An
+    ``OSError`` that names no file, or only the temporary one (a full disk:
+    ENOSPC carries no name), is given ``path`` as its filename, so that the
+    message says which output failed.
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -28,9 +31,11 @@ def atomic_path(path):
         with open(temporary, "rb+") as written:
             os.fsync(written.fileno())
         os.replace(temporary, path)
-    except BaseException:
+    except BaseException as error:
         with contextlib.suppress(FileNotFoundError):
             os.remove(temporary)
+        if isinstance(error, OSError) and error.filename in (None, temporary, str(temporary)):
+            error.filename = str(path)
         raise
 
 
