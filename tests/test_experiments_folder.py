@@ -187,3 +187,23 @@ def test_data_without_rod_runs_need_no_rod_explicitly(tmp_path, capsys):
     assert provenance["rod_subtracted"] == "false"
     assert "--no-rod" in provenance["rod_subtraction"]
     assert provenance["terms"] == ["A[0,0]"]
+
+
+def test_a_utf8_byte_order_mark_is_accepted_in_the_manifest_and_the_trials(tmp_path):
+    """Regression (issue 10): a UTF-8 BOM (as spreadsheet programs write it) made the
+    manifest's header unreadable; it is accepted in the manifest and in trial files."""
+    import shutil
+
+    import terradyn as td
+
+    source = td.experiments.DEMO_PLATES
+    folder = tmp_path / "plates"
+    shutil.copytree(source, folder)
+    for path in [folder / "manifest.csv", *sorted(folder.glob("b0_g90_*.csv"))]:
+        path.write_bytes(b"\xef\xbb\xbf" + path.read_bytes())
+    with_bom = td.experiments.read(folder)
+    plain = td.experiments.read(source)
+    assert len(with_bom.trials) == len(plain.trials)
+    trial = next(t for t in with_bom.trials if t.trial_id.startswith("b0_g90"))
+    same = next(t for t in plain.trials if t.trial_id == trial.trial_id)
+    assert np.array_equal(trial.force, same.force)

@@ -33,6 +33,7 @@ from terradyn.experiments.units import (
     TIME_UNITS,
     split_unit,
 )
+from terradyn.io.text import read_text_strict
 
 __all__ = ["MANIFEST_NAME", "NAN_POLICIES", "DroppedRowsWarning", "ExperimentFileError", "read"]
 
@@ -62,10 +63,7 @@ def _fail(path, line, message):
 def _numbered_rows(path):
     """``(metadata, [(line number, fields), ...])`` of a CSV file; ``#`` lines
     before the header are ``key: value`` metadata, blank lines are skipped."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        _fail(path, None, "not a UTF-8 text file")
+    text = read_text_strict(path, error=ExperimentFileError)  # a BOM is accepted
     metadata = {}
     rows = []
     for number, line in enumerate(text.splitlines(), start=1):
@@ -337,7 +335,7 @@ def _column(path, numbers, rows, index, name):
 def _header(path):
     """Line number and column names of a trial file's header, or (None, None)."""
     try:
-        with path.open(encoding="utf-8") as handle:
+        with path.open(encoding="utf-8-sig") as handle:  # a BOM is accepted
             for number, line in enumerate(handle, start=1):
                 stripped = line.strip()
                 if stripped and not stripped.startswith("#"):
@@ -358,7 +356,7 @@ def _read_clean(path, columns, header_line, width):
     used = [(quantity, index, scale) for quantity, (index, scale) in columns.items()
             if index is not None]  # fmt: skip
     try:
-        lines = path.read_text(encoding="utf-8").splitlines()[header_line:]
+        lines = path.read_text(encoding="utf-8-sig").splitlines()[header_line:]
     except UnicodeDecodeError:
         return None
     lines = np.array([line for line in lines if line.strip()], dtype=str)
