@@ -13,6 +13,7 @@ from terradyn.geometry.extrusion import extrude
 from terradyn.geometry.mesh import MeshError, MeshReport, check_mesh, from_triangles, from_trimesh
 from terradyn.geometry.primitives import arc, box, curved_plate, cylinder, plate, wedge
 from terradyn.geometry.profiles import (
+    check_simple,
     outline,
     polyline,
     resample_points,
@@ -39,6 +40,7 @@ __all__ = [
     "box",
     "box_mesh",
     "check_mesh",
+    "check_simple",
     "concatenate",
     "cone",
     "curved_plate",

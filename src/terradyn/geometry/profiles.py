@@ -14,7 +14,11 @@ import numpy as np
 
 from terradyn.geometry.elements import Elements, segment_corners
 
+#: segments per STRtree query when locating crossings (bounds the pairs held at once)
+_QUERY_CHUNK = 256
+
 __all__ = [
+    "check_simple",
     "outline",
     "polyline",
     "resample_points",
@@ -74,32 +78,94 @@ def signed_area(points):
     return 0.5 * float(np.sum(x * np.roll(z, -1) - np.roll(x, -1) * z))
 
 
-def _crossing_pairs(points, *, closed):
-    """Index pairs (i, j) of non-adjacent segments that touch or cross."""
-    start = points
-    end = np.roll(points, -1, axis=0)
-    if not closed:
-        start, end = start[:-1], end[:-1]
+def _segment_crossings(vertices, *, closed, limit=10):
+    """Up to ``limit`` index pairs (i, j), i < j, of non-adjacent segments that touch
+    or cross, found with a shapely STRtree (O(n log n); queried in chunks, so that a
+    shape with very many crossings does not build all of them)."""
+    import shapely  # on first use only
+
+    following = np.roll(vertices, -1, axis=0) if closed else vertices[1:]
+    start = vertices[: len(following)]
     count = len(start)
-    d = end - start
+    segments = shapely.linestrings(np.stack([start, following], axis=1))
+    tree = shapely.STRtree(segments)
+    found = []
+    for low in range(0, count, _QUERY_CHUNK):
+        queried, hit = tree.query(segments[low : low + _QUERY_CHUNK], predicate="intersects")
+        i, j = queried + low, hit
+        keep = j > i + 1
+        if closed:
+            keep &= ~((i == 0) & (j == count - 1))  # first and last segments share a vertex
+        pairs = np.stack([i[keep], j[keep]], axis=-1)
+        found.extend(map(tuple, pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].tolist()))
+        if len(found) >= limit:
+            break
+    return found[:limit]
 
-    def cross(a, b):
-        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
-    # orientation of the endpoints of segment j relative to segment i, and back
-    r1 = cross(d[:, None], start[None, :] - start[:, None])
-    r2 = cross(d[:, None], end[None, :] - start[:, None])
-    s1 = r1.T  # orientation of start_i relative to segment j
-    s2 = cross(d[None, :], end[:, None] - start[None, :])
-    proper = (np.sign(r1) * np.sign(r2) <= 0) & (np.sign(s1) * np.sign(s2) <= 0)
-    # collinear disjoint segments pass the sign test: require overlapping boxes
-    low, high = np.minimum(start, end), np.maximum(start, end)
-    boxes = np.all((low[:, None] <= high[None, :]) & (low[None, :] <= high[:, None]), axis=-1)
-    i, j = np.triu_indices(count, k=2)
-    hit = proper[i, j] & boxes[i, j]
+def _folds(vertices, *, closed):
+    """Indices i where segment i + 1 runs straight back along segment i."""
+    following = np.roll(vertices, -1, axis=0) if closed else vertices[1:]
+    delta = following - vertices[: len(following)]
+    after = np.roll(delta, -1, axis=0) if closed else delta[1:]
+    before = delta[: len(after)]
+    cross = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0]
+    dot = np.einsum("ij,ij->i", before, after)
+    scale = np.hypot(*before.T) * np.hypot(*after.T)
+    return np.flatnonzero((np.abs(cross) <= 1e-12 * scale) & (dot < 0)).tolist()
+
+
+def check_simple(points, *, closed, name="points"):
+    """Refuse a self-intersecting outline or polyline.
+
+    The test is shapely's (``shapely.is_valid_reason`` for the polygon of a
+    closed outline, ``shapely.is_simple`` for an open polyline), in
+    O(n log n) time and O(n) memory; when it fails, the message names the
+    crossing segments (segment i runs from point i to point i + 1), found
+    with a shapely STRtree, and the location shapely reports.
+
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (n, 2)
+        Validated vertices [m] (see :func:`validate_points`).
+    closed : bool
+        A closed outline (a polygon) or an open polyline.
+    name : str
+        Argument name for messages.
+
+    Raises
+    ------
+    ValueError
+        For crossing or touching non-adjacent segments, a segment that folds
+        back along the previous one, or (closed) a polygon of zero area.
+    """
+    import shapely  # on first use only
+
     if closed:
-        hit &= ~((i == 0) & (j == count - 1))  # first and last segments share a vertex
-    return list(zip(i[hit].tolist(), j[hit].tolist(), strict=False))
+        reason = shapely.is_valid_reason(shapely.Polygon(points))
+        if reason == "Valid Geometry":
+            return
+    elif shapely.is_simple(shapely.LineString(points)):
+        return
+    else:
+        reason = "not simple"
+    kind = "outline" if closed else "polyline"
+    crossings = _segment_crossings(points, closed=closed)
+    if crossings:
+        raise ValueError(
+            f"{name}: the {kind} intersects itself; crossing segments (segment i runs from "
+            f"point i to point i + 1) {crossings} (shapely: {reason})"
+        )
+    if closed and signed_area(points) == 0:
+        raise ValueError(f"{name}: the outline encloses no area")
+    folds = _folds(points, closed=closed)
+    if folds:
+        pairs = [(i, (i + 1) % len(points)) for i in folds[:10]]
+        raise ValueError(
+            f"{name}: the {kind} folds back on itself; segments running back along the one "
+            f"before (segment i runs from point i to point i + 1) {pairs}"
+        )
+    raise ValueError(f"{name}: the {kind} is not a simple shape (shapely: {reason})")
 
 
 def _elements_from_vertices(vertices, *, closed, width):
@@ -195,6 +261,7 @@ def polyline(points, *, width, n_elements=None):
     """
     width = _check_width(width)
     vertices = validate_points(points, closed=False)
+    check_simple(vertices, closed=False)
     if n_elements is not None:
         vertices = resample_points(vertices, n_elements, closed=False)
     return _elements_from_vertices(vertices, closed=False, width=width)
@@ -232,15 +299,8 @@ def outline(points, *, width, n_elements=None):
     """
     width = _check_width(width)
     vertices = validate_points(points, closed=True)
-    crossings = _crossing_pairs(vertices, closed=True)
-    if crossings:
-        raise ValueError(
-            "points: the outline intersects itself; crossing segments (segment i runs from "
-            f"point i to point i + 1) {crossings[:10]}"
-        )
+    check_simple(vertices, closed=True)
     area = signed_area(vertices)
-    if area == 0:
-        raise ValueError("points: the outline encloses no area")
     if area < 0:  # reverse, keeping the first point first
         vertices = np.roll(vertices[::-1], 1, axis=0)
     if n_elements is not None:
@@ -290,8 +350,8 @@ def spline(control_points, *, width, closed=False, n_elements=64, method="cubic"
         curve = CubicSpline(chord, points, bc_type="natural")
     dense = curve(np.linspace(0.0, chord[-1], 64 * int(n_elements) + 1))
     if closed:
-        # resample first: the all-pairs crossing test of outline() then sees n_elements
-        # segments, not the 64 x n_elements of the dense curve (O(n^2) time and memory)
+        # resample first: outline() then checks n_elements segments, not the 64 x
+        # n_elements of the dense curve
         vertices = resample_points(dense[:-1], n_elements, closed=True)
         return outline(vertices, width=width)
     return polyline(dense, width=width, n_elements=n_elements)
