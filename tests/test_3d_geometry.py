@@ -117,7 +117,9 @@ def test_box_area_and_divisions():
 
 
 def test_extruded_square_hand_values():
-    square = td.geometry.outline([[0, 0], [0.1, 0], [0.1, 0.1], [0, 0.1]], width=0.3)
+    square = td.geometry.outline(
+        [[0, 0], [0.1, 0], [0.1, 0.1], [0, 0.1]], width=0.3, element_size=np.inf
+    )
     prism = extrude(square, n_width=3)
     assert prism.count == 4 * 3 + 2 * 2  # each cap: two true triangles
     assert prism.total_area == pytest.approx(4 * 0.1 * 0.3 + 2 * 0.01)

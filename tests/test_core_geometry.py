@@ -25,7 +25,7 @@ def _flux(body):
 def test_polyline_elements_by_hand():
     # points (0,0) -> (3,0) -> (3,4) cm: lengths 3 and 4 cm, centres at the midpoints,
     # normals to the right of travel: (0,-1) then (1,0); area = length x width
-    body = G.polyline(np.array([[0, 0], [3, 0], [3, 4]]) * CM, width=0.02)
+    body = G.polyline(np.array([[0, 0], [3, 0], [3, 4]]) * CM, width=0.02, element_size=np.inf)
     np.testing.assert_allclose(body.lengths, [0.03, 0.04], rtol=1e-15)
     np.testing.assert_allclose(body.centres, [[0.015, 0.0], [0.03, 0.02]], rtol=1e-15)
     np.testing.assert_allclose(body.normals, [[0.0, -1.0], [1.0, 0.0]], atol=1e-15)
@@ -71,7 +71,7 @@ def test_outline_square_clockwise_example():
 
 
 def test_closing_point_repeat_accepted():
-    body = G.outline([*SQUARE_CW, SQUARE_CW[0]], width=1.0)
+    body = G.outline([*SQUARE_CW, SQUARE_CW[0]], width=1.0, element_size=np.inf)
     assert body.count == 4
 
 

@@ -57,8 +57,8 @@ LAWS["full"] = (lambda: td.laws.FourierLaw.from_mapping(FULL_LAW), FULL_LAW)
 
 def _body(vertices, closed):
     if closed:
-        return td.geometry.outline(vertices, width=WIDTH)
-    return td.geometry.polyline(vertices, width=WIDTH)
+        return td.geometry.outline(vertices, width=WIDTH, element_size=np.inf)
+    return td.geometry.polyline(vertices, width=WIDTH, element_size=np.inf)
 
 
 def _segments(vertices, closed):
@@ -167,7 +167,7 @@ def test_batched_translation_forces_equal_single_bodies():
     # geometry.stack pads with zero-length elements; the batched core gives each body's force
     law = td.materials.get("poppy-cp")
     bodies = [_body(*SHAPES[name]) for name in ("star", "u-outline")]
-    bodies.append(td.geometry.outline(_star(5, 3), width=WIDTH))
+    bodies.append(td.geometry.outline(_star(5, 3), width=WIDTH, element_size=np.inf))
     batch = td.geometry.stack(bodies)
     direction = td.kinematics.direction_from_intrusion_angle(math.radians(35.0))
     depths = np.linspace(0.0, 0.06, 7)

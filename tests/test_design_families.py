@@ -59,7 +59,7 @@ def test_every_member_is_a_simple_counter_clockwise_outline(family, all_vertices
 def test_sample_outlines_pass_the_core_self_intersection_check(family, all_vertices):
     rng = np.random.default_rng(4)
     for index in rng.choice(family.size, 25, replace=False):
-        body = td.geometry.outline(all_vertices[index], width=family.width)
+        body = td.geometry.outline(all_vertices[index], width=family.width, element_size=np.inf)
         ours = family.elements([index])
         np.testing.assert_allclose(body.centres, ours.centres[0], atol=1e-15)
         np.testing.assert_allclose(body.normals, ours.normals[0], atol=1e-15)

@@ -13,12 +13,17 @@ from terradyn.geometry.extrusion import extrude
 from terradyn.geometry.mesh import MeshError, MeshReport, check_mesh, from_triangles, from_trimesh
 from terradyn.geometry.primitives import arc, box, curved_plate, cylinder, plate, wedge
 from terradyn.geometry.profiles import (
+    DEFAULT_ELEMENT_SIZE,
+    DEFAULT_MAX_ELEMENTS,
+    DEFAULT_MIN_ELEMENTS,
     check_simple,
+    default_element_size,
     outline,
     polyline,
     resample_points,
     signed_area,
     spline,
+    split_segments,
     validate_points,
 )
 from terradyn.geometry.revolution import revolve
@@ -33,6 +38,9 @@ from terradyn.geometry.solids import (
 )
 
 __all__ = [
+    "DEFAULT_ELEMENT_SIZE",
+    "DEFAULT_MAX_ELEMENTS",
+    "DEFAULT_MIN_ELEMENTS",
     "Elements",
     "MeshError",
     "MeshReport",
@@ -45,6 +53,7 @@ __all__ = [
     "cone",
     "curved_plate",
     "cylinder",
+    "default_element_size",
     "disk",
     "extrude",
     "from_triangles",
@@ -61,6 +70,7 @@ __all__ = [
     "solid_cylinder",
     "sphere",
     "spline",
+    "split_segments",
     "stack",
     "tangents_of",
     "validate_points",

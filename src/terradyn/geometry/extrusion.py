@@ -91,7 +91,8 @@ def extrude(profile, *, n_width=1, caps=True):
     Examples
     --------
     >>> import terradyn as td
-    >>> square = td.geometry.outline([[0, 0], [1, 0], [1, 1], [0, 1]], width=2.0)
+    >>> square = td.geometry.outline([[0, 0], [1, 0], [1, 1], [0, 1]], width=2.0,
+    ...                              element_size=float("inf"))   # one element per side
     >>> prism = extrude(square)
     >>> prism.count, float(prism.areas.sum())  # 4 sides of 1 x 2, two caps of 2 triangles
     (8, 10.0)

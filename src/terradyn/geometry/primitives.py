@@ -76,7 +76,8 @@ def arc(*, radius, start_angle, end_angle, width, n_elements=30):
     if not (np.isfinite(start_angle) and np.isfinite(end_angle)) or start_angle == end_angle:
         raise ValueError("start_angle, end_angle: expected two different finite angles [rad]")
     angles = np.linspace(start_angle, end_angle, int(n_elements) + 1)
-    return polyline(radius * np.stack([np.cos(angles), np.sin(angles)], -1), width=width)
+    points = radius * np.stack([np.cos(angles), np.sin(angles)], -1)
+    return polyline(points, width=width, element_size=np.inf)  # one element per chord
 
 
 def cylinder(*, radius, width, n_elements=64):
@@ -85,7 +86,8 @@ def cylinder(*, radius, width, n_elements=64):
     if int(n_elements) < 3:
         raise ValueError(f"n_elements: expected at least 3, got {n_elements}")
     angles = np.linspace(0.0, 2 * np.pi, int(n_elements), endpoint=False)
-    return outline(radius * np.stack([np.cos(angles), np.sin(angles)], -1), width=width)
+    points = radius * np.stack([np.cos(angles), np.sin(angles)], -1)
+    return outline(points, width=width, element_size=np.inf)  # one element per side
 
 
 def curved_plate(*, chord, sagitta, width, attack_angle=0.0, n_elements=30):
@@ -116,4 +118,4 @@ def curved_plate(*, chord, sagitta, width, attack_angle=0.0, n_elements=30):
     points = np.stack([x, z], -1)
     c, s = np.cos(attack_angle), np.sin(attack_angle)
     points = points @ np.array([[c, -s], [s, c]]).T
-    return polyline(points, width=width)
+    return polyline(points, width=width, element_size=np.inf)  # one element per chord

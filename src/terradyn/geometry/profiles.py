@@ -17,13 +17,26 @@ from terradyn.geometry.elements import Elements, segment_corners
 #: segments per STRtree query when locating crossings (bounds the pairs held at once)
 _QUERY_CHUNK = 256
 
+#: largest element of a user shape built without ``n_elements`` [m] (see
+#: :func:`default_element_size`)
+DEFAULT_ELEMENT_SIZE = 1e-3
+#: fewest elements of a user shape built without ``n_elements``
+DEFAULT_MIN_ELEMENTS = 60
+#: most elements the default sampling gives (more only when the points have more segments)
+DEFAULT_MAX_ELEMENTS = 10_000
+
 __all__ = [
+    "DEFAULT_ELEMENT_SIZE",
+    "DEFAULT_MAX_ELEMENTS",
+    "DEFAULT_MIN_ELEMENTS",
     "check_simple",
+    "default_element_size",
     "outline",
     "polyline",
     "resample_points",
     "signed_area",
     "spline",
+    "split_segments",
     "validate_points",
 ]
 
@@ -236,7 +249,99 @@ def resample_points(points, count, *, closed):
     return np.stack([np.interp(targets, arc, path[:, 0]), np.interp(targets, arc, path[:, 1])], -1)
 
 
-def polyline(points, *, width, n_elements=None):
+def _perimeter(vertices, *, closed):
+    path = np.vstack([vertices, vertices[:1]]) if closed else vertices
+    return float(np.hypot(*np.diff(path, axis=0).T).sum())
+
+
+def default_element_size(perimeter):
+    """Element size [m] of a user shape built without ``n_elements``.
+
+    ``DEFAULT_ELEMENT_SIZE`` (1 mm) or ``perimeter / DEFAULT_MIN_ELEMENTS``
+    (60 elements), whichever is finer, but never finer than ``perimeter /
+    DEFAULT_MAX_ELEMENTS`` (a shape longer than 10 m of outline gets 10 000
+    elements, not millions).
+
+    Parameters
+    ----------
+    perimeter : float
+        Length of the outline or polyline [m].
+
+    Examples
+    --------
+    >>> default_element_size(0.12)          # a 3 cm square: 1 mm elements
+    0.001
+    >>> round(default_element_size(0.03), 6)  # a 3 cm plate: 60 elements of 0.5 mm
+    0.0005
+    """
+    size = min(DEFAULT_ELEMENT_SIZE, perimeter / DEFAULT_MIN_ELEMENTS)
+    return max(size, perimeter / DEFAULT_MAX_ELEMENTS)
+
+
+def split_segments(points, element_size, *, closed):
+    """Vertices that split every segment longer than ``element_size`` evenly.
+
+    Every given vertex is kept (corners stay exact); a segment of length
+    ``L`` becomes ``ceil(L / element_size)`` equal elements (one when
+    ``element_size`` is ``inf``).
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2)
+        Validated vertices [m].
+    element_size : float
+        Largest element length [m] (> 0; ``numpy.inf`` keeps the segments).
+    closed : bool
+        Whether the polyline closes on itself.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, 2)
+        The vertices, closed outlines without the repeated first point.
+
+    Examples
+    --------
+    >>> split_segments([[0.0, 0.0], [0.003, 0.0]], 0.001, closed=False)[:, 0].tolist()
+    [0.0, 0.001, 0.002, 0.003]
+    """
+    points = np.asarray(points, dtype=float)
+    path = np.vstack([points, points[:1]]) if closed else points
+    steps = np.hypot(*np.diff(path, axis=0).T)
+    pieces = np.maximum(1, np.ceil(steps / element_size)).astype(np.int64)
+    segment = np.repeat(np.arange(len(steps)), pieces)
+    first = np.cumsum(pieces) - pieces
+    local = ((np.arange(pieces.sum()) - first[segment]) / pieces[segment])[:, None]
+    vertices = path[segment] * (1 - local) + path[segment + 1] * local
+    return vertices if closed else np.vstack([vertices, path[-1:]])
+
+
+def _sampled(vertices, *, closed, n_elements, element_size):
+    """The vertices of the elements of a user shape (see :func:`outline`)."""
+    if n_elements is not None and element_size is not None:
+        raise ValueError(
+            f"n_elements, element_size: give one of them, got n_elements={n_elements!r} and "
+            f"element_size={element_size!r}"
+        )
+    if n_elements is not None:
+        return resample_points(vertices, n_elements, closed=closed)
+    if element_size is None:
+        element_size = default_element_size(_perimeter(vertices, closed=closed))
+    else:
+        try:
+            element_size = float(element_size)
+        except (TypeError, ValueError):
+            raise TypeError(
+                f"element_size: expected a length [m], got {element_size!r}"
+            ) from None
+        if not element_size > 0:  # NaN too; inf keeps one element per segment
+            raise ValueError(
+                f"element_size: expected a positive length [m] (inf: one element per "
+                f"segment), got {element_size}"
+            )
+    return split_segments(vertices, element_size, closed=closed)
+
+
+def polyline(points, *, width, n_elements=None, element_size=None):
     """An open, thin (two-sided) profile through ``points``.
 
     Parameters
@@ -246,8 +351,12 @@ def polyline(points, *, width, n_elements=None):
     width : float
         Out-of-plane width [m].
     n_elements : int, optional
-        Resample to this many elements of equal arc length; default one
-        element per segment.
+        Resample to this many elements (see :func:`resample_points`).
+    element_size : float, optional
+        Split every segment into equal elements no longer than this [m]
+        (``numpy.inf``: one element per segment).  Without ``n_elements``
+        and ``element_size``, the default: 1 mm or 60 elements, whichever
+        is finer (:func:`default_element_size`); the given points are kept.
 
     Returns
     -------
@@ -258,16 +367,19 @@ def polyline(points, *, width, n_elements=None):
     >>> body = polyline([[0.0, 0.0], [0.02, 0.0]], width=0.01, n_elements=4)
     >>> body.count, round(float(body.areas.sum()), 6)
     (4, 0.0002)
+    >>> polyline([[0.0, 0.0], [0.02, 0.0]], width=0.01).count   # default: 60 elements
+    60
+    >>> polyline([[0.0, 0.0], [0.1, 0.0]], width=0.01).count    # default: 1 mm elements
+    100
     """
     width = _check_width(width)
     vertices = validate_points(points, closed=False)
     check_simple(vertices, closed=False)
-    if n_elements is not None:
-        vertices = resample_points(vertices, n_elements, closed=False)
+    vertices = _sampled(vertices, closed=False, n_elements=n_elements, element_size=element_size)
     return _elements_from_vertices(vertices, closed=False, width=width)
 
 
-def outline(points, *, width, n_elements=None):
+def outline(points, *, width, n_elements=None, element_size=None):
     """A closed body bounded by the polygon through ``points``.
 
     Parameters
@@ -278,7 +390,13 @@ def outline(points, *, width, n_elements=None):
     width : float
         Out-of-plane width [m].
     n_elements : int, optional
-        Resample to this many elements of equal arc length.
+        Resample to this many elements (see :func:`resample_points`: the
+        corners of a polygon are kept).
+    element_size : float, optional
+        Split every side into equal elements no longer than this [m]
+        (``numpy.inf``: one element per side).  Without ``n_elements`` and
+        ``element_size``, the default: 1 mm or 60 elements, whichever is
+        finer (:func:`default_element_size`); every given point is kept.
 
     Returns
     -------
@@ -293,9 +411,12 @@ def outline(points, *, width, n_elements=None):
 
     Examples
     --------
-    >>> square = outline([[0, 0], [0, 1], [1, 1], [1, 0]], width=1.0)   # clockwise in
-    >>> (square.normals[0] + 0.0).tolist()                            # bottom edge: down
+    >>> square = outline([[0, 0], [0, 1], [1, 1], [1, 0]], width=1.0, element_size=np.inf)
+    >>> (square.normals[0] + 0.0).tolist()             # clockwise in; bottom edge: down
     [0.0, -1.0]
+    >>> triangle = outline([[-0.03, 0], [0, -0.03], [0.03, 0]], width=0.01)
+    >>> triangle.count                                 # 60 + 2 x 43 elements <= 1 mm, corners kept
+    146
     """
     width = _check_width(width)
     vertices = validate_points(points, closed=True)
@@ -303,8 +424,7 @@ def outline(points, *, width, n_elements=None):
     area = signed_area(vertices)
     if area < 0:  # reverse, keeping the first point first
         vertices = np.roll(vertices[::-1], 1, axis=0)
-    if n_elements is not None:
-        vertices = resample_points(vertices, n_elements, closed=True)
+    vertices = _sampled(vertices, closed=True, n_elements=n_elements, element_size=element_size)
     return _elements_from_vertices(vertices, closed=True, width=width)
 
 
@@ -353,5 +473,5 @@ def spline(control_points, *, width, closed=False, n_elements=64, method="cubic"
         # resample first: outline() then checks n_elements segments, not the 64 x
         # n_elements of the dense curve
         vertices = resample_points(dense[:-1], n_elements, closed=True)
-        return outline(vertices, width=width)
+        return outline(vertices, width=width, element_size=np.inf)
     return polyline(dense, width=width, n_elements=n_elements)
