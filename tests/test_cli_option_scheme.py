@@ -16,7 +16,7 @@ UNITS = ("m", "cm", "mm", "m2", "cm2", "m3", "s", "s2", "kg", "n", "pa", "hz", "
 WORDS = (
     "angle", "angles", "area", "attack", "bootstrap", "bottom", "budget", "chunk",
     "closed", "coefficient", "columns", "compare", "comparison", "csv", "curves", "density",
-    "depth", "diameter", "diameters", "drag", "elements", "extrude", "figure", "force",
+    "depth", "diameter", "element", "diameters", "drag", "elements", "extrude", "figure", "force",
     "gravities", "gravity", "grid", "height", "history", "inertia", "intrusion", "iterations",
     "json", "layer", "length", "levels", "mass", "material", "max", "mesh", "metric", "min",
     "mode", "name", "nan", "no", "noise", "offset", "cohesive", "optimize", "output", "pad",

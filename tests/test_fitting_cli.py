@@ -196,7 +196,10 @@ def test_validate_a_closed_shape_from_csv(tmp_path, capsys):
         "45",
         "--shape-csv",
         str(tmp_path / "wedge.csv"),
-        "--closed",
+        "--profile",
+        "closed",
+        "--elements",
+        "60",
         "--width-cm",
         "2",
     ]

@@ -10,6 +10,8 @@ from pathlib import Path
 import numpy as np
 
 from terradyn import geometry, materials
+from terradyn.cli.commands._shape_options import add_shape_options, user_shape
+from terradyn.cli.commands._shape_options import width as shape_width
 from terradyn.cli.errors import CommandError
 from terradyn.conventions import CM
 from terradyn.io.atomic import write_text_atomic
@@ -67,18 +69,7 @@ def register(subparsers):
         help="CSV of points (header x_cm,z_cm or x_m,z_m) or a built-in: "
         + "; ".join(f"{k}: {v}" for k, v in SHAPES.items()),
     )
-    parser.add_argument(
-        "--profile",
-        choices=("closed", "open"),
-        default="closed",
-        help="for a CSV shape: closed outline or thin open polyline",
-    )
-    parser.add_argument(
-        "--elements",
-        type=int,
-        default=None,
-        help="for a CSV shape: resample to this many elements",
-    )
+    add_shape_options(parser)
     parser.add_argument(
         "--material",
         default="li2013-generic",
@@ -97,7 +88,6 @@ def register(subparsers):
         help="intrusion angle in [-90, 90] deg; 90 is straight down",
     )
     parser.add_argument("--depth-cm", type=float, default=5.0, help="final depth [cm] (> 0)")
-    parser.add_argument("--width-cm", type=float, default=1.0, help="out-of-plane width [cm]")
     parser.add_argument("--steps", type=int, default=101, help="number of depths from 0")
     parser.add_argument("--no-shadowing", action="store_true", help="switch shadowing off")
     parser.add_argument("-o", "--output", required=True, help="output CSV file")
@@ -115,9 +105,7 @@ def run(args):
     depth = _finite(args.depth_cm, "--depth-cm") * CM
     if depth <= 0:
         raise CommandError(f"--depth-cm: expected a positive depth, got {args.depth_cm:g}")
-    width = _finite(args.width_cm, "--width-cm") * CM
-    if width <= 0:
-        raise CommandError(f"--width-cm: expected a positive width, got {args.width_cm:g}")
+    width = shape_width(args)
     if args.steps < 2:
         raise CommandError(f"--steps: expected at least 2, got {args.steps}")
     output = Path(args.output)
@@ -127,9 +115,7 @@ def run(args):
         raise CommandError(f"--plot: {args.plot} is a folder; expected a PNG file path")
     material = materials.resolve(args.material, argument="--material")
     if Path(args.shape).suffix.lower() == ".csv" or Path(args.shape).is_file():
-        points = read_points(args.shape)
-        build = geometry.outline if args.profile == "closed" else geometry.polyline
-        body = build(points, width=width, n_elements=args.elements)
+        body = user_shape(read_points(args.shape), args)
     else:
         body = builtin_shape(args.shape, width=width)
     body = body.transformed(angle=beta)

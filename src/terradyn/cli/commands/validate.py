@@ -8,6 +8,8 @@ import io
 import math
 
 from terradyn import geometry, materials
+from terradyn.cli.commands._shape_options import add_shape_options, user_shape, width
+from terradyn.cli.errors import CommandError
 from terradyn.cli.lawarg import report_folder
 from terradyn.conventions import CM
 from terradyn.experiments.curves import read_force_curve
@@ -32,32 +34,28 @@ def register(subparsers):
     shape = parser.add_mutually_exclusive_group(required=True)
     shape.add_argument("--shape-csv", help="body points, header x_cm,z_cm (or x_m,z_m)")
     shape.add_argument("--plate-length-cm", type=float, help="a flat plate of this length")
-    parser.add_argument("--closed", action="store_true", help="--shape-csv is a closed outline")
+    add_shape_options(parser)
     parser.add_argument(
-        "--elements", type=int, default=60, help="elements the --shape-csv body is cut into"
+        "--attack-angle-deg",
+        type=float,
+        default=0.0,
+        help="attack angle: the body is turned counter-clockwise by beta [deg] (as in force)",
     )
-    parser.add_argument(
-        "--attack-angle-deg", type=float, default=0.0, help="attack angle of the plate"
-    )
-    parser.add_argument("--width-cm", type=float, default=3.8, help="out-of-plane width")
     parser.add_argument("--no-shadowing", action="store_true", help="turn shadowing off")
     parser.add_argument("-o", "--output", metavar="DIR", help="folder for figure and CSV")
     parser.set_defaults(handler=run)
 
 
 def _body(args):
-    width = args.width_cm * CM
-    if args.plate_length_cm is not None:
-        return geometry.plate(
-            length=args.plate_length_cm * CM,
-            width=width,
-            attack_angle=math.radians(args.attack_angle_deg),
+    if not math.isfinite(args.attack_angle_deg):
+        raise CommandError(
+            f"--attack-angle-deg: expected a finite number, got {args.attack_angle_deg}"
         )
-    points = read_points(args.shape_csv)
-    if args.elements < 1:
-        raise ValueError(f"--elements: expected a positive count, got {args.elements}")
-    builder = geometry.outline if args.closed else geometry.polyline
-    return builder(points, width=width, n_elements=args.elements)
+    beta = math.radians(args.attack_angle_deg)
+    if args.plate_length_cm is not None:
+        length = args.plate_length_cm * CM
+        return geometry.plate(length=length, width=width(args), attack_angle=beta)
+    return user_shape(read_points(args.shape_csv), args).transformed(angle=beta)
 
 
 def _prediction_csv(result):
