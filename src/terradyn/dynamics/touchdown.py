@@ -4,8 +4,9 @@ Model
 -----
 The leg carries its share ``m`` of the lander's mass on a rigid footpad (any
 3D :class:`~terradyn.geometry.Elements`) that keeps its orientation.  At
-``t = 0`` the pad's lowest point touches the free surface and the leg moves
-at ``velocity``.  Newton's law ``m a = F(x, v) - m g z`` with the RFT force
+``t = 0`` the pad's lowest point touches the free surface (wherever the
+origin of the pad's frame is; ``start=`` sets another start) and the leg
+moves at ``velocity``.  Newton's law ``m a = F(x, v) - m g z`` with the RFT force
 ``F`` of the core's element rules, evaluated by one
 :class:`terradyn.evaluator.Evaluator` built per touchdown (quasi-static, plus
 the dynamic-RFT inertial term when asked) is integrated with
@@ -49,6 +50,8 @@ from terradyn.checks import positive
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.evaluator import Evaluator
 from terradyn.geometry.elements import Elements
+from terradyn.geometry.placement import placement
+from terradyn.geometry.plausibility import check_body_size, check_deceleration
 from terradyn.gravity import at_gravity, surface_gravity
 from terradyn.material import Material
 from terradyn.medium import froude_number, medium_parameters, warn_froude
@@ -278,6 +281,7 @@ def touchdown(
     gravity=None,
     inertia=False,
     surface=None,
+    start=None,
     max_time=100.0,
     rtol=1e-10,
 ):
@@ -298,6 +302,12 @@ def touchdown(
     surface : FlatSurface or float, optional
         The free surface (:mod:`terradyn.surface`) or its height [m]
         (default the plane ``z = 0``).
+    start : array_like, shape (3,), optional
+        Position of the pad's frame origin at ``t = 0`` [m].  Default: the
+        pad's lowest point on the surface
+        (:func:`terradyn.geometry.placement`), whatever the origin of its
+        frame (a mesh keeps its file's coordinates).  A pad started above the
+        surface falls freely until it touches.
     max_time : float
         Give up after this long [s] (``stopped`` is then False).
     rtol : float
@@ -311,6 +321,9 @@ def touchdown(
     -----
     InertiaWarning
         Quasi-static run at a Froude number above 1.5.
+    PlausibilityWarning
+        A pad larger than 5 m or smaller than 1 mm (a wrong length unit), or
+        a peak deceleration above 50 g (:mod:`terradyn.geometry.plausibility`).
 
     Examples
     --------
@@ -343,6 +356,7 @@ def touchdown(
     medium_parameters(medium, inertia=inertia)  # a missing density or lambda: named error
     surface = as_surface(surface)
     pad = leg.footpad
+    check_body_size(pad, name="footpad", stacklevel=2)
     size = float(pad.size())
     speed = float(np.linalg.norm(velocity))
     froude = froude_number(speed, g, size) if size > 0 else float("inf")
@@ -353,8 +367,14 @@ def touchdown(
         pad, medium, surface=surface, inertia=inertia, noise_floor=1e-9 * reference_speed
     )
     lowest = np.array([0.0, 0.0, float(pad.lowest_height())])
-    # the pad's frame starts where its lowest point is at depth 0
-    start = np.array([0.0, 0.0, float(surface.depth(lowest))])
+    if start is None:  # the pad's lowest point on the surface
+        start = placement(pad, surface)
+    else:
+        start = np.asarray(start, dtype=float)
+        if start.shape != (3,) or not np.isfinite(start).all():
+            raise ValueError(
+                f"start: expected three finite coordinates [m], got {np.ravel(start).tolist()}"
+            )
     state = np.concatenate([start, velocity])
     pieces_t, pieces_state, pieces_force = [], [], []
     t, stroke_used, crush_force, stopped = 0.0, 0.0, leg.crush_force, False
@@ -406,6 +426,7 @@ def touchdown(
     forces = np.concatenate(pieces_force)
     depths = surface.depth(states[:, :3] + lowest)
     net_up = forces[:, 2] / leg.mass - g
+    check_deceleration(float(net_up.max()), stacklevel=2)
     return Touchdown(
         sinkage=float(depths[-1]),
         peak_force=float(np.linalg.norm(forces, axis=1).max()),

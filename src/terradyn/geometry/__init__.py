@@ -11,6 +11,13 @@ from terradyn.geometry.elements import (
 )
 from terradyn.geometry.extrusion import extrude
 from terradyn.geometry.mesh import MeshError, MeshReport, check_mesh, from_triangles, from_trimesh
+from terradyn.geometry.placement import placed_on_surface, placement
+from terradyn.geometry.plausibility import (
+    PlausibilityWarning,
+    check_body_size,
+    check_deceleration,
+    check_depths,
+)
 from terradyn.geometry.primitives import arc, box, curved_plate, cylinder, plate, wedge
 from terradyn.geometry.profiles import (
     DEFAULT_ELEMENT_SIZE,
@@ -44,9 +51,13 @@ __all__ = [
     "Elements",
     "MeshError",
     "MeshReport",
+    "PlausibilityWarning",
     "arc",
     "box",
     "box_mesh",
+    "check_body_size",
+    "check_deceleration",
+    "check_depths",
     "check_mesh",
     "check_simple",
     "concatenate",
@@ -59,6 +70,8 @@ __all__ = [
     "from_triangles",
     "from_trimesh",
     "outline",
+    "placed_on_surface",
+    "placement",
     "plate",
     "polyline",
     "resample_points",

@@ -76,8 +76,9 @@ def register(subparsers):
     pad.add_argument(
         "--mesh-unit",
         choices=("m", "cm", "mm"),
-        default="m",
-        help="length unit of the --mesh file's coordinates (default m)",
+        default=None,
+        help="length unit of the --mesh file's coordinates; required for files that do not "
+        "carry one (STL, OBJ, PLY)",
     )
     pad.add_argument(
         "--profile-csv",
@@ -188,9 +189,14 @@ def _pad(args):
     if args.pad == "mesh":
         if args.mesh is None:
             raise CommandError("--mesh: required for --pad mesh")
-        from terradyn.io.mesh_file import read_mesh
+        from terradyn.io.mesh_file import MeshUnitError, read_mesh
 
-        return read_mesh(args.mesh, length_unit=args.mesh_unit), args.mesh.name
+        try:
+            return read_mesh(args.mesh, length_unit=args.mesh_unit), args.mesh.name
+        except MeshUnitError as error:
+            raise CommandError(
+                f"--mesh-unit: {str(error).removeprefix('length_unit: ')}"
+            ) from None
     if not args.profile_csv:
         raise CommandError("--profile-csv: required for --pad profile")
     if len(args.profile_csv) > 1:
@@ -275,10 +281,13 @@ def run(args):
         if getattr(args, option) is not None:
             flag = "--" + option.replace("_", "-")
             raise CommandError(f"{flag}: only with --compare")
-    pad, label = _pad(args)
+    caught = []
+    with warnings.catch_warnings(record=True) as records:  # plausibility of a read mesh
+        warnings.simplefilter("always")
+        pad, label = _pad(args)
+    caught.extend(str(record.message) for record in records)
     material = _material(args)
     gravity = surface_gravity(args.gravity)
-    caught = []
     result = _land(args, pad, material, gravity, args.speed_m_per_s, caught)
     if args.history_csv is not None:
         _write_history(args.history_csv, result)
