@@ -317,3 +317,18 @@ def test_touchdown_warns_above_fifty_g():
     assert len(messages) == 1
     assert messages[0].startswith(f"peak_deceleration: {result.peak_deceleration:.3g} m/s^2 (")
     assert "g) is above 50 g" in messages[0]
+
+
+def test_sides_equal_but_for_rounding_are_cut_alike():
+    # a diamond whose sides differ by 1e-18 rounding: each side is 15.000000001 default
+    # elements long; without the slack some sides got 16 elements and the mirror copy's
+    # moment differed by 1e-5 (the mirrored-motion property test)
+    angles = np.arange(4) * np.pi / 2
+    diamond = 0.01 * np.stack([np.cos(angles), np.sin(angles)], axis=-1)
+    body = G.outline(diamond, width=0.01)
+    assert body.count == 60
+    law = td.materials.get("li2013-generic")
+    mirror = G.outline(diamond * [-1.0, 1.0], width=0.01)
+    forward = td.force_vs_depth(body, law, direction=(1.0, 0.0), depths=[0.0625])
+    back = td.force_vs_depth(mirror, law, direction=(-1.0, 0.0), depths=[0.0625])
+    np.testing.assert_allclose(back.moment, -forward.moment, rtol=1e-10)

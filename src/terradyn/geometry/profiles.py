@@ -20,6 +20,8 @@ _QUERY_CHUNK = 256
 #: largest element of a user shape built without ``n_elements`` [m] (see
 #: :func:`default_element_size`)
 DEFAULT_ELEMENT_SIZE = 1e-3
+#: relative slack of the element count of a side (see :func:`split_segments`)
+SPLIT_TOLERANCE = 1e-9
 #: fewest elements of a user shape built without ``n_elements``
 DEFAULT_MIN_ELEMENTS = 60
 #: most elements the default sampling gives (more only when the points have more segments)
@@ -283,7 +285,9 @@ def split_segments(points, element_size, *, closed):
 
     Every given vertex is kept (corners stay exact); a segment of length
     ``L`` becomes ``ceil(L / element_size)`` equal elements (one when
-    ``element_size`` is ``inf``).
+    ``element_size`` is ``inf``), the ratio taken within
+    :data:`SPLIT_TOLERANCE` (1e-9) so that sides equal but for rounding are
+    cut alike: elements are at most ``element_size (1 + 1e-9)`` long.
 
     Parameters
     ----------
@@ -307,7 +311,10 @@ def split_segments(points, element_size, *, closed):
     points = np.asarray(points, dtype=float)
     path = np.vstack([points, points[:1]]) if closed else points
     steps = np.hypot(*np.diff(path, axis=0).T)
-    pieces = np.maximum(1, np.ceil(steps / element_size)).astype(np.int64)
+    # the ratio is rounded down within SPLIT_TOLERANCE, so that sides equal but for rounding
+    # (a mirrored or rotated copy) are cut into the same number of elements
+    pieces = np.maximum(1, np.ceil(steps / element_size * (1 - SPLIT_TOLERANCE)))
+    pieces = pieces.astype(np.int64)
     segment = np.repeat(np.arange(len(steps)), pieces)
     first = np.cumsum(pieces) - pieces
     local = ((np.arange(pieces.sum()) - first[segment]) / pieces[segment])[:, None]
