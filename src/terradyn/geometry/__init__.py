@@ -11,13 +11,26 @@ from terradyn.geometry.elements import (
 )
 from terradyn.geometry.extrusion import extrude
 from terradyn.geometry.mesh import MeshError, MeshReport, check_mesh, from_triangles, from_trimesh
+from terradyn.geometry.placement import placed_on_surface, placement
+from terradyn.geometry.plausibility import (
+    PlausibilityWarning,
+    check_body_size,
+    check_deceleration,
+    check_depths,
+)
 from terradyn.geometry.primitives import arc, box, curved_plate, cylinder, plate, wedge
 from terradyn.geometry.profiles import (
+    DEFAULT_ELEMENT_SIZE,
+    DEFAULT_MAX_ELEMENTS,
+    DEFAULT_MIN_ELEMENTS,
+    check_simple,
+    default_element_size,
     outline,
     polyline,
     resample_points,
     signed_area,
     spline,
+    split_segments,
     validate_points,
 )
 from terradyn.geometry.revolution import revolve
@@ -32,22 +45,33 @@ from terradyn.geometry.solids import (
 )
 
 __all__ = [
+    "DEFAULT_ELEMENT_SIZE",
+    "DEFAULT_MAX_ELEMENTS",
+    "DEFAULT_MIN_ELEMENTS",
     "Elements",
     "MeshError",
     "MeshReport",
+    "PlausibilityWarning",
     "arc",
     "box",
     "box_mesh",
+    "check_body_size",
+    "check_deceleration",
+    "check_depths",
     "check_mesh",
+    "check_simple",
     "concatenate",
     "cone",
     "curved_plate",
     "cylinder",
+    "default_element_size",
     "disk",
     "extrude",
     "from_triangles",
     "from_trimesh",
     "outline",
+    "placed_on_surface",
+    "placement",
     "plate",
     "polyline",
     "resample_points",
@@ -59,6 +83,7 @@ __all__ = [
     "solid_cylinder",
     "sphere",
     "spline",
+    "split_segments",
     "stack",
     "tangents_of",
     "validate_points",

@@ -14,12 +14,31 @@ import numpy as np
 
 from terradyn.geometry.elements import Elements, segment_corners
 
+#: segments per STRtree query when locating crossings (bounds the pairs held at once)
+_QUERY_CHUNK = 256
+
+#: largest element of a user shape built without ``n_elements`` [m] (see
+#: :func:`default_element_size`)
+DEFAULT_ELEMENT_SIZE = 1e-3
+#: relative slack of the element count of a side (see :func:`split_segments`)
+SPLIT_TOLERANCE = 1e-9
+#: fewest elements of a user shape built without ``n_elements``
+DEFAULT_MIN_ELEMENTS = 60
+#: most elements the default sampling gives (more only when the points have more segments)
+DEFAULT_MAX_ELEMENTS = 10_000
+
 __all__ = [
+    "DEFAULT_ELEMENT_SIZE",
+    "DEFAULT_MAX_ELEMENTS",
+    "DEFAULT_MIN_ELEMENTS",
+    "check_simple",
+    "default_element_size",
     "outline",
     "polyline",
     "resample_points",
     "signed_area",
     "spline",
+    "split_segments",
     "validate_points",
 ]
 
@@ -74,32 +93,94 @@ def signed_area(points):
     return 0.5 * float(np.sum(x * np.roll(z, -1) - np.roll(x, -1) * z))
 
 
-def _crossing_pairs(points, *, closed):
-    """Index pairs (i, j) of non-adjacent segments that touch or cross."""
-    start = points
-    end = np.roll(points, -1, axis=0)
-    if not closed:
-        start, end = start[:-1], end[:-1]
+def _segment_crossings(vertices, *, closed, limit=10):
+    """Up to ``limit`` index pairs (i, j), i < j, of non-adjacent segments that touch
+    or cross, found with a shapely STRtree (O(n log n); queried in chunks, so that a
+    shape with very many crossings does not build all of them)."""
+    import shapely  # on first use only
+
+    following = np.roll(vertices, -1, axis=0) if closed else vertices[1:]
+    start = vertices[: len(following)]
     count = len(start)
-    d = end - start
+    segments = shapely.linestrings(np.stack([start, following], axis=1))
+    tree = shapely.STRtree(segments)
+    found = []
+    for low in range(0, count, _QUERY_CHUNK):
+        queried, hit = tree.query(segments[low : low + _QUERY_CHUNK], predicate="intersects")
+        i, j = queried + low, hit
+        keep = j > i + 1
+        if closed:
+            keep &= ~((i == 0) & (j == count - 1))  # first and last segments share a vertex
+        pairs = np.stack([i[keep], j[keep]], axis=-1)
+        found.extend(map(tuple, pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].tolist()))
+        if len(found) >= limit:
+            break
+    return found[:limit]
 
-    def cross(a, b):
-        return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
-    # orientation of the endpoints of segment j relative to segment i, and back
-    r1 = cross(d[:, None], start[None, :] - start[:, None])
-    r2 = cross(d[:, None], end[None, :] - start[:, None])
-    s1 = r1.T  # orientation of start_i relative to segment j
-    s2 = cross(d[None, :], end[:, None] - start[None, :])
-    proper = (np.sign(r1) * np.sign(r2) <= 0) & (np.sign(s1) * np.sign(s2) <= 0)
-    # collinear disjoint segments pass the sign test: require overlapping boxes
-    low, high = np.minimum(start, end), np.maximum(start, end)
-    boxes = np.all((low[:, None] <= high[None, :]) & (low[None, :] <= high[:, None]), axis=-1)
-    i, j = np.triu_indices(count, k=2)
-    hit = proper[i, j] & boxes[i, j]
+def _folds(vertices, *, closed):
+    """Indices i where segment i + 1 runs straight back along segment i."""
+    following = np.roll(vertices, -1, axis=0) if closed else vertices[1:]
+    delta = following - vertices[: len(following)]
+    after = np.roll(delta, -1, axis=0) if closed else delta[1:]
+    before = delta[: len(after)]
+    cross = before[:, 0] * after[:, 1] - before[:, 1] * after[:, 0]
+    dot = np.einsum("ij,ij->i", before, after)
+    scale = np.hypot(*before.T) * np.hypot(*after.T)
+    return np.flatnonzero((np.abs(cross) <= 1e-12 * scale) & (dot < 0)).tolist()
+
+
+def check_simple(points, *, closed, name="points"):
+    """Refuse a self-intersecting outline or polyline.
+
+    The test is shapely's (``shapely.is_valid_reason`` for the polygon of a
+    closed outline, ``shapely.is_simple`` for an open polyline), in
+    O(n log n) time and O(n) memory; when it fails, the message names the
+    crossing segments (segment i runs from point i to point i + 1), found
+    with a shapely STRtree, and the location shapely reports.
+
+    Parameters
+    ----------
+    points : numpy.ndarray, shape (n, 2)
+        Validated vertices [m] (see :func:`validate_points`).
+    closed : bool
+        A closed outline (a polygon) or an open polyline.
+    name : str
+        Argument name for messages.
+
+    Raises
+    ------
+    ValueError
+        For crossing or touching non-adjacent segments, a segment that folds
+        back along the previous one, or (closed) a polygon of zero area.
+    """
+    import shapely  # on first use only
+
     if closed:
-        hit &= ~((i == 0) & (j == count - 1))  # first and last segments share a vertex
-    return list(zip(i[hit].tolist(), j[hit].tolist(), strict=False))
+        reason = shapely.is_valid_reason(shapely.Polygon(points))
+        if reason == "Valid Geometry":
+            return
+    elif shapely.is_simple(shapely.LineString(points)):
+        return
+    else:
+        reason = "not simple"
+    kind = "outline" if closed else "polyline"
+    crossings = _segment_crossings(points, closed=closed)
+    if crossings:
+        raise ValueError(
+            f"{name}: the {kind} intersects itself; crossing segments (segment i runs from "
+            f"point i to point i + 1) {crossings} (shapely: {reason})"
+        )
+    if closed and signed_area(points) == 0:
+        raise ValueError(f"{name}: the outline encloses no area")
+    folds = _folds(points, closed=closed)
+    if folds:
+        pairs = [(i, (i + 1) % len(points)) for i in folds[:10]]
+        raise ValueError(
+            f"{name}: the {kind} folds back on itself; segments running back along the one "
+            f"before (segment i runs from point i to point i + 1) {pairs}"
+        )
+    raise ValueError(f"{name}: the {kind} is not a simple shape (shapely: {reason})")
 
 
 def _elements_from_vertices(vertices, *, closed, width):
@@ -170,7 +251,104 @@ def resample_points(points, count, *, closed):
     return np.stack([np.interp(targets, arc, path[:, 0]), np.interp(targets, arc, path[:, 1])], -1)
 
 
-def polyline(points, *, width, n_elements=None):
+def _perimeter(vertices, *, closed):
+    path = np.vstack([vertices, vertices[:1]]) if closed else vertices
+    return float(np.hypot(*np.diff(path, axis=0).T).sum())
+
+
+def default_element_size(perimeter):
+    """Element size [m] of a user shape built without ``n_elements``.
+
+    ``DEFAULT_ELEMENT_SIZE`` (1 mm) or ``perimeter / DEFAULT_MIN_ELEMENTS``
+    (60 elements), whichever is finer, but never finer than ``perimeter /
+    DEFAULT_MAX_ELEMENTS`` (a shape longer than 10 m of outline gets 10 000
+    elements, not millions).
+
+    Parameters
+    ----------
+    perimeter : float
+        Length of the outline or polyline [m].
+
+    Examples
+    --------
+    >>> default_element_size(0.12)          # a 3 cm square: 1 mm elements
+    0.001
+    >>> round(default_element_size(0.03), 6)  # a 3 cm plate: 60 elements of 0.5 mm
+    0.0005
+    """
+    size = min(DEFAULT_ELEMENT_SIZE, perimeter / DEFAULT_MIN_ELEMENTS)
+    return max(size, perimeter / DEFAULT_MAX_ELEMENTS)
+
+
+def split_segments(points, element_size, *, closed):
+    """Vertices that split every segment longer than ``element_size`` evenly.
+
+    Every given vertex is kept (corners stay exact); a segment of length
+    ``L`` becomes ``ceil(L / element_size)`` equal elements (one when
+    ``element_size`` is ``inf``), the ratio taken within
+    :data:`SPLIT_TOLERANCE` (1e-9) so that sides equal but for rounding are
+    cut alike: elements are at most ``element_size (1 + 1e-9)`` long.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2)
+        Validated vertices [m].
+    element_size : float
+        Largest element length [m] (> 0; ``numpy.inf`` keeps the segments).
+    closed : bool
+        Whether the polyline closes on itself.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, 2)
+        The vertices, closed outlines without the repeated first point.
+
+    Examples
+    --------
+    >>> split_segments([[0.0, 0.0], [0.003, 0.0]], 0.001, closed=False)[:, 0].tolist()
+    [0.0, 0.001, 0.002, 0.003]
+    """
+    points = np.asarray(points, dtype=float)
+    path = np.vstack([points, points[:1]]) if closed else points
+    steps = np.hypot(*np.diff(path, axis=0).T)
+    # the ratio is rounded down within SPLIT_TOLERANCE, so that sides equal but for rounding
+    # (a mirrored or rotated copy) are cut into the same number of elements
+    pieces = np.maximum(1, np.ceil(steps / element_size * (1 - SPLIT_TOLERANCE)))
+    pieces = pieces.astype(np.int64)
+    segment = np.repeat(np.arange(len(steps)), pieces)
+    first = np.cumsum(pieces) - pieces
+    local = ((np.arange(pieces.sum()) - first[segment]) / pieces[segment])[:, None]
+    vertices = path[segment] * (1 - local) + path[segment + 1] * local
+    return vertices if closed else np.vstack([vertices, path[-1:]])
+
+
+def _sampled(vertices, *, closed, n_elements, element_size):
+    """The vertices of the elements of a user shape (see :func:`outline`)."""
+    if n_elements is not None and element_size is not None:
+        raise ValueError(
+            f"n_elements, element_size: give one of them, got n_elements={n_elements!r} and "
+            f"element_size={element_size!r}"
+        )
+    if n_elements is not None:
+        return resample_points(vertices, n_elements, closed=closed)
+    if element_size is None:
+        element_size = default_element_size(_perimeter(vertices, closed=closed))
+    else:
+        try:
+            element_size = float(element_size)
+        except (TypeError, ValueError):
+            raise TypeError(
+                f"element_size: expected a length [m], got {element_size!r}"
+            ) from None
+        if not element_size > 0:  # NaN too; inf keeps one element per segment
+            raise ValueError(
+                f"element_size: expected a positive length [m] (inf: one element per "
+                f"segment), got {element_size}"
+            )
+    return split_segments(vertices, element_size, closed=closed)
+
+
+def polyline(points, *, width, n_elements=None, element_size=None):
     """An open, thin (two-sided) profile through ``points``.
 
     Parameters
@@ -180,8 +358,12 @@ def polyline(points, *, width, n_elements=None):
     width : float
         Out-of-plane width [m].
     n_elements : int, optional
-        Resample to this many elements of equal arc length; default one
-        element per segment.
+        Resample to this many elements (see :func:`resample_points`).
+    element_size : float, optional
+        Split every segment into equal elements no longer than this [m]
+        (``numpy.inf``: one element per segment).  Without ``n_elements``
+        and ``element_size``, the default: 1 mm or 60 elements, whichever
+        is finer (:func:`default_element_size`); the given points are kept.
 
     Returns
     -------
@@ -192,15 +374,19 @@ def polyline(points, *, width, n_elements=None):
     >>> body = polyline([[0.0, 0.0], [0.02, 0.0]], width=0.01, n_elements=4)
     >>> body.count, round(float(body.areas.sum()), 6)
     (4, 0.0002)
+    >>> polyline([[0.0, 0.0], [0.02, 0.0]], width=0.01).count   # default: 60 elements
+    60
+    >>> polyline([[0.0, 0.0], [0.1, 0.0]], width=0.01).count    # default: 1 mm elements
+    100
     """
     width = _check_width(width)
     vertices = validate_points(points, closed=False)
-    if n_elements is not None:
-        vertices = resample_points(vertices, n_elements, closed=False)
+    check_simple(vertices, closed=False)
+    vertices = _sampled(vertices, closed=False, n_elements=n_elements, element_size=element_size)
     return _elements_from_vertices(vertices, closed=False, width=width)
 
 
-def outline(points, *, width, n_elements=None):
+def outline(points, *, width, n_elements=None, element_size=None):
     """A closed body bounded by the polygon through ``points``.
 
     Parameters
@@ -211,7 +397,13 @@ def outline(points, *, width, n_elements=None):
     width : float
         Out-of-plane width [m].
     n_elements : int, optional
-        Resample to this many elements of equal arc length.
+        Resample to this many elements (see :func:`resample_points`: the
+        corners of a polygon are kept).
+    element_size : float, optional
+        Split every side into equal elements no longer than this [m]
+        (``numpy.inf``: one element per side).  Without ``n_elements`` and
+        ``element_size``, the default: 1 mm or 60 elements, whichever is
+        finer (:func:`default_element_size`); every given point is kept.
 
     Returns
     -------
@@ -226,25 +418,20 @@ def outline(points, *, width, n_elements=None):
 
     Examples
     --------
-    >>> square = outline([[0, 0], [0, 1], [1, 1], [1, 0]], width=1.0)   # clockwise in
-    >>> (square.normals[0] + 0.0).tolist()                            # bottom edge: down
+    >>> square = outline([[0, 0], [0, 1], [1, 1], [1, 0]], width=1.0, element_size=np.inf)
+    >>> (square.normals[0] + 0.0).tolist()             # clockwise in; bottom edge: down
     [0.0, -1.0]
+    >>> triangle = outline([[-0.03, 0], [0, -0.03], [0.03, 0]], width=0.01)
+    >>> triangle.count                                 # 60 + 2 x 43 elements <= 1 mm, corners kept
+    146
     """
     width = _check_width(width)
     vertices = validate_points(points, closed=True)
-    crossings = _crossing_pairs(vertices, closed=True)
-    if crossings:
-        raise ValueError(
-            "points: the outline intersects itself; crossing segments (segment i runs from "
-            f"point i to point i + 1) {crossings[:10]}"
-        )
+    check_simple(vertices, closed=True)
     area = signed_area(vertices)
-    if area == 0:
-        raise ValueError("points: the outline encloses no area")
     if area < 0:  # reverse, keeping the first point first
         vertices = np.roll(vertices[::-1], 1, axis=0)
-    if n_elements is not None:
-        vertices = resample_points(vertices, n_elements, closed=True)
+    vertices = _sampled(vertices, closed=True, n_elements=n_elements, element_size=element_size)
     return _elements_from_vertices(vertices, closed=True, width=width)
 
 
@@ -290,8 +477,8 @@ def spline(control_points, *, width, closed=False, n_elements=64, method="cubic"
         curve = CubicSpline(chord, points, bc_type="natural")
     dense = curve(np.linspace(0.0, chord[-1], 64 * int(n_elements) + 1))
     if closed:
-        # resample first: the all-pairs crossing test of outline() then sees n_elements
-        # segments, not the 64 x n_elements of the dense curve (O(n^2) time and memory)
+        # resample first: outline() then checks n_elements segments, not the 64 x
+        # n_elements of the dense curve
         vertices = resample_points(dense[:-1], n_elements, closed=True)
-        return outline(vertices, width=width)
+        return outline(vertices, width=width, element_size=np.inf)
     return polyline(dense, width=width, n_elements=n_elements)

@@ -11,6 +11,8 @@ import numpy as np
 
 from terradyn import geometry, materials
 from terradyn.checks import SolverError
+from terradyn.cli.commands._shape_options import add_shape_options, user_shape
+from terradyn.cli.commands._shape_options import width as shape_width
 from terradyn.cli.errors import CommandError
 from terradyn.cli.lawarg import material_input
 from terradyn.cli.options import count_type
@@ -76,18 +78,7 @@ def register(subparsers):
         help="CSV of points (header x_cm,z_cm or x_m,z_m) or a built-in: "
         + "; ".join(f"{k}: {v}" for k, v in SHAPES.items()),
     )
-    parser.add_argument(
-        "--profile",
-        choices=("closed", "open"),
-        default="closed",
-        help="for a CSV shape: closed outline or thin open polyline",
-    )
-    parser.add_argument(
-        "--elements",
-        type=count_type("--elements"),
-        default=None,
-        help="for a CSV shape: resample to this many elements",
-    )
+    add_shape_options(parser)
     parser.add_argument(
         "--material",
         default="li2013-generic",
@@ -106,7 +97,6 @@ def register(subparsers):
         help="intrusion angle in [-90, 90] deg; 90 is straight down",
     )
     parser.add_argument("--depth-cm", type=float, default=5.0, help="final depth [cm] (> 0)")
-    parser.add_argument("--width-cm", type=float, default=1.0, help="out-of-plane width [cm]")
     parser.add_argument(
         "--steps", type=count_type("--steps"), default=101, help="number of depths from 0"
     )
@@ -126,9 +116,7 @@ def run(args):
     depth = _finite(args.depth_cm, "--depth-cm") * CM
     if depth <= 0:
         raise CommandError(f"--depth-cm: expected a positive depth, got {args.depth_cm:g}")
-    width = _finite(args.width_cm, "--width-cm") * CM
-    if width <= 0:
-        raise CommandError(f"--width-cm: expected a positive width, got {args.width_cm:g}")
+    width = shape_width(args)
     if args.steps < 2:
         raise CommandError(f"--steps: expected at least 2, got {args.steps}")
     check_size(
@@ -151,9 +139,7 @@ def run(args):
     )
     material = materials.resolve(args.material, argument="--material")
     if shape_file:
-        points = read_points(args.shape)
-        build = geometry.outline if args.profile == "closed" else geometry.polyline
-        body = build(points, width=width, n_elements=args.elements)
+        body = user_shape(read_points(args.shape), args)
     else:
         body = builtin_shape(args.shape, width=width)
     body = body.transformed(angle=beta)
