@@ -237,3 +237,25 @@ def test_a_killed_fit_report_leaves_no_temporary_after_the_next_run(tmp_path, ca
     hidden = [str(p) for p in tmp_path.rglob(".*") if p.name != MARKER_NAME]
     assert hidden == []
     assert (tmp_path / "rep" / "alpha_table.csv").is_file()
+
+
+def test_land_refuses_an_output_that_is_its_input(tmp_path, capsys):
+    """Regression (issue 10): `land --figure` (or `--history-csv`) equal to the pad's
+    profile CSV or to another output was written over; now one line, exit 2, nothing
+    written."""
+    from terradyn.cli.main import main
+
+    profile = tmp_path / "pad.csv"
+    profile.write_text("x_cm,z_cm\n0,0\n10,0\n10,1\n0,1\n", encoding="utf-8")
+    before = profile.read_bytes()
+    code = main(["land", "--pad", "profile", "--profile-csv", str(profile), "--mass-kg", "10",
+                 "--speed-m-per-s", "0.5", "--history-csv", str(profile)])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert "--history-csv" in err and "--profile-csv" in err
+    assert profile.read_bytes() == before
+    code = main(["land", "--mass-kg", "10", "--speed-m-per-s", "0.5",
+                 "--history-csv", str(tmp_path / "h.png"), "--figure", str(tmp_path / "h.png")])
+    err = capsys.readouterr().err
+    assert code == 2 and "--figure" in err and "--history-csv" in err
+    assert not (tmp_path / "h.png").exists()

@@ -14,11 +14,13 @@ import numpy as np
 from terradyn import geometry, materials
 from terradyn.checks import SolverError
 from terradyn.cli.errors import CommandError, cli_message
+from terradyn.cli.lawarg import material_input
 from terradyn.cli.options import number_list
 from terradyn.conventions import CM
 from terradyn.dynamics import LanderLeg, touchdown
 from terradyn.gravity import surface_gravity
 from terradyn.io.atomic import write_text_atomic
+from terradyn.io.outputs import check_outputs
 
 PADS = ("disk", "sphere", "cone", "box", "mesh", "profile")
 PROFILE_MODES = ("revolve", "extrude")
@@ -276,7 +278,18 @@ def _report_warnings(caught):
         print(f"terradyn: warning: {message}", file=sys.stderr)
 
 
+def _check_outputs(args):
+    """Refuse outputs that are inputs (the mesh, a profile, the material file) or each
+    other, before anything is computed."""
+    check_outputs(
+        {"--history-csv": args.history_csv, "--figure": args.figure, "--table-csv": args.table_csv},
+        {"--mesh": args.mesh, "--profile-csv": list(args.profile_csv or []),
+         "--material": material_input(args.material)},
+    )  # fmt: skip
+
+
 def run(args):
+    _check_outputs(args)
     if args.compare:
         return _run_compare(args)
     for option in ("diameters_cm", "speeds_m_per_s", "table_csv"):
