@@ -14,6 +14,8 @@ import dataclasses
 
 import numpy as np
 
+from terradyn.validity import check
+
 __all__ = ["SURFACE_GRAVITY", "at_gravity", "surface_gravity"]
 
 #: surface gravity of bodies a lander may meet [m/s^2]
@@ -74,8 +76,17 @@ def at_gravity(material, gravity):
     Returns
     -------
     Material
-        Same name, cohesive offset, density and inertia coefficient; law scaled;
-        ``gravity`` set; the scaling recorded in ``notes`` and ``provenance``.
+        Same name, cohesive offset, density and inertia coefficient; law scaled
+        (and its ensemble, so that draws scale with it); ``gravity`` set; the
+        validity range carried unchanged (its gravity stays the measured one, so
+        :func:`terradyn.validity.check` with ``gravity=material.gravity`` flags
+        the result); the scaling recorded in ``notes`` and ``provenance``.
+
+    Warns
+    -----
+    terradyn.validity.ValidityWarning
+        Once per material, when ``gravity`` differs from the gravity of the
+        material's validity range.
 
     Examples
     --------
@@ -88,13 +99,16 @@ def at_gravity(material, gravity):
     if not hasattr(material, "law") or not hasattr(material.law, "scaled"):
         raise TypeError(f"material: expected a Material with a scalable law, got {material!r}")
     factor = g / material.gravity
+    check(material, gravity=g)
     if factor == 1.0:
         return material
     provenance = dict(material.provenance)
     provenance["gravity_scaled_from_m_s2"] = material.gravity
+    ensemble = getattr(material, "ensemble", None)
     return dataclasses.replace(
         material,
         law=material.law.scaled(factor),
+        ensemble=None if ensemble is None else ensemble.scaled(factor),
         gravity=g,
         notes=(material.notes + "; " if material.notes else "")
         + f"frictional stress scaled by g: {material.gravity:g} -> {g:g} m/s^2",

@@ -6,6 +6,7 @@ The value carries no I/O: :func:`terradyn.materials.save` (or
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from types import MappingProxyType
@@ -14,6 +15,8 @@ import numpy as np
 
 from terradyn.checks import positive
 from terradyn.conventions import angles_from_cosines
+from terradyn.ensemble import LawEnsemble
+from terradyn.validity import ValidityRange
 
 __all__ = ["EARTH_GRAVITY", "Material"]
 
@@ -49,6 +52,13 @@ class Material:
         Cohesive offset [Pa]: the stress intercept at zero depth of a
         horizontal plate pushed straight down.  It does not scale with
         gravity (see :mod:`terradyn.gravity`); 0 for a medium without one.
+    ensemble : LawEnsemble or None
+        The uncertainty of a fitted law (bootstrap members or a coefficient
+        covariance, :mod:`terradyn.ensemble`), its terms those of ``law``;
+        :meth:`sample` draws laws from it.  None for a law without one.
+    validity : ValidityRange or None
+        The range the law was measured on (:mod:`terradyn.validity`);
+        :func:`terradyn.validity.check` warns outside it.  None when unknown.
 
     Examples
     --------
@@ -68,6 +78,8 @@ class Material:
     density: float | None = None
     inertia_coefficient: float | None = None
     cohesive_offset: float = 0.0
+    ensemble: LawEnsemble | None = None
+    validity: ValidityRange | None = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name:
@@ -88,6 +100,29 @@ class Material:
             positive(self.cohesive_offset, "cohesive_offset", unit="Pa", allow_zero=True),
         )
         object.__setattr__(self, "provenance", MappingProxyType(dict(self.provenance)))
+        if self.validity is not None and not isinstance(self.validity, ValidityRange):
+            raise TypeError(
+                f"validity: expected a terradyn.validity.ValidityRange or None, got "
+                f"{type(self.validity).__name__}"
+            )
+        if self.ensemble is not None:
+            if not isinstance(self.ensemble, LawEnsemble):
+                raise TypeError(
+                    f"ensemble: expected a terradyn.ensemble.LawEnsemble or None, got "
+                    f"{type(self.ensemble).__name__}"
+                )
+            terms = getattr(self.law, "terms", None)
+            if terms is None:
+                raise ValueError(
+                    f"ensemble: a {type(self.law).__name__} has no coefficient terms; an "
+                    "ensemble needs a Fourier law"
+                )
+            if set(terms) != set(self.ensemble.terms) or len(terms) != len(self.ensemble.terms):
+                raise ValueError(
+                    f"ensemble: its terms {list(self.ensemble.terms)} are not the law's terms "
+                    f"{list(terms)}"
+                )
+            object.__setattr__(self, "ensemble", self.ensemble.reordered(terms))
 
     def __reduce__(self):
         # the read-only provenance view cannot be pickled: rebuild from a plain dict, so
@@ -105,6 +140,60 @@ class Material:
         if hasattr(self.law, "alpha_from_cosines"):
             return self.law.alpha_from_cosines(cos_2beta, sin_2beta, cos_gamma, sin_gamma)
         return self.alpha(*angles_from_cosines(cos_2beta, sin_2beta, cos_gamma, sin_gamma))
+
+    def sample(self, count, *, seed):
+        """``count`` materials with laws drawn from :attr:`ensemble`.
+
+        Parameters
+        ----------
+        count : int
+            Number of materials (>= 1).
+        seed : int or numpy.random.Generator
+            The same seed gives the same materials.
+
+        Returns
+        -------
+        tuple of Material
+            Each with a law of the same terms and drawn coefficients (a member
+            resampled with replacement, or a multivariate normal draw from a
+            covariance), the member's cohesive offset when the ensemble has
+            offsets (a negative replicate becomes 0 Pa: a material holds no
+            negative offset), else this material's; name, gravity, validity and
+            the rest unchanged; no ensemble.
+
+        Raises
+        ------
+        ValueError
+            If the material has no ensemble.
+
+        Examples
+        --------
+        >>> import terradyn as td
+        >>> from terradyn.ensemble import LawEnsemble
+        >>> law = td.laws.FourierLaw(("A[0,0]",), [1.0e6])
+        >>> m = Material("m", law, ensemble=LawEnsemble(["A[0,0]"], [[0.9e6], [1.1e6]]))
+        >>> sorted({float(s.law.values[0]) for s in m.sample(20, seed=0)})
+        [900000.0, 1100000.0]
+        """
+        if self.ensemble is None:
+            raise ValueError(
+                f"material {self.name!r}: no ensemble to sample (fit it with a bootstrap, "
+                "or give Material(..., ensemble=...))"
+            )
+        coefficients, offsets = self.ensemble.draw(count, seed=seed)
+        law_type = type(self.law)
+        terms = self.ensemble.terms
+        if offsets is None:
+            offsets = np.full(coefficients.shape[0], self.cohesive_offset)
+        return tuple(
+            dataclasses.replace(
+                self,
+                law=law_type(terms, row),
+                cohesive_offset=max(float(offset), 0.0),
+                ensemble=None,
+            )
+            for row, offset in zip(coefficients, offsets, strict=True)
+        )
 
     @property
     def vertical_scale(self):

@@ -11,15 +11,28 @@ here stands in for them.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from terradyn.checks import check_choice
 from terradyn.conventions import N_PER_CM3
 from terradyn.io.material_json import read_material, write_material
 from terradyn.laws.fourier import FourierLaw
-from terradyn.material import Material
+from terradyn.material import EARTH_GRAVITY, Material
+from terradyn.validity import ValidityRange
 
-__all__ = ["DEMO_POWDER", "LI2013_GENERIC", "describe", "get", "load", "names", "resolve", "save"]
+__all__ = [
+    "AGARWAL2023_RANGE",
+    "DEMO_POWDER",
+    "DEMO_POWDER_RANGE",
+    "LI2013_GENERIC",
+    "describe",
+    "get",
+    "load",
+    "names",
+    "resolve",
+    "save",
+]
 
 #: dimensionless first-order coefficients of the generic law, Li, Zhang and
 #: Goldman (2013) Science 339:1408 (sum of the A/B terms is 1)
@@ -29,6 +42,40 @@ LI2013_GENERIC = {
 }  # fmt: skip
 
 _LI2013 = "Li, Zhang and Goldman (2013), Science 339:1408, doi:10.1126/science.1229163"
+
+#: said of every range the reference (reference/literature.md) does not give
+_NOT_PUBLISHED = (
+    "beta, gamma, depth and speed ranges of the plate experiments: not published in the "
+    "sources terradyn transcribes (reference/literature.md gives the law, not the ranges "
+    "it was measured on), so they are not checked"
+)
+_EARTH_LAB = "gravity: laboratory experiments on Earth, 9.81 m/s^2"
+
+
+def _published_range(medium, source):
+    """The validity range of a Li-2013-type preset: only the gravity of its laboratory."""
+    return ValidityRange(
+        gravity=(EARTH_GRAVITY, EARTH_GRAVITY),
+        medium=medium,
+        notes=f"{source}: {_NOT_PUBLISHED}; {_EARTH_LAB}",
+    )
+
+
+#: the protocol of the powder study (Kerimoglu et al., reference/literature.md s. 1) that
+#: the synthetic demo powder imitates: beta in (-90, 90) deg, gamma in (0, 90] deg plus the
+#: horizontal drags (gamma = 0), the robot arm at 1 cm/s, on Earth
+DEMO_POWDER_RANGE = ValidityRange(
+    attack_angle=(-math.pi / 2, math.pi / 2),
+    intrusion_angle=(0.0, math.pi / 2),
+    speed=(0.01, 0.01),
+    gravity=(EARTH_GRAVITY, EARTH_GRAVITY),
+    medium="SYNTHETIC demo powder, imitating the plate experiments in dry cornstarch of "
+    "Kerimoglu et al. (not a measured medium)",
+    notes="the protocol of Kerimoglu et al. (arXiv 2412.05801): beta in (-90, 90) deg, gamma "
+    "in (0, 90] deg and horizontal drags at gamma = 0, constant speed 1 cm/s, on Earth; "
+    "depth: not published for the intrusions (drags at 3, 6 and 9 cm; 17 cm of medium), "
+    "not checked",
+)
 
 _POPPY_LP = {
     "A[0,0]": 0.051, "A[1,0]": 0.047, "B[1,1]": 0.053, "B[0,1]": 0.083, "B[-1,1]": 0.020,
@@ -54,6 +101,7 @@ def _li2013_generic(zeta=1.0):
         citation=_LI2013,
         notes=f"generic first-order law scaled by zeta = {float(zeta):g} N/cm^3",
         provenance={"zeta_N_cm3": float(zeta)},
+        validity=_published_range("granular media (generic law times zeta)", "Li et al. 2013"),
     )
 
 
@@ -66,6 +114,7 @@ def _poppy(coefficients, name, packing):
             f"poppy seeds, {packing} packed; nine-term fit; values as cited by public code, "
             "not checked against the paper's supplement"
         ),
+        validity=_published_range(f"poppy seeds, {packing} packed", "Li et al. 2013"),
     )
 
 
@@ -76,6 +125,7 @@ def _glass_beads(zeta=0.33):
         citation="Treers, Cao and Stuart (2021), IEEE RA-L 6(2), doi:10.1109/LRA.2021.3057052",
         notes=f"Li 2013 generic law scaled by zeta = {float(zeta):g} N/cm^3",
         provenance={"zeta_N_cm3": float(zeta)},
+        validity=_published_range("glass beads", "Treers et al. 2021"),
     )
 
 
@@ -105,8 +155,20 @@ def _demo_powder():
             "not cornstarch, not a measurement"
         ),
         provenance={"synthetic": True, "zeta_N_cm3": DEMO_POWDER_ZETA},
+        validity=DEMO_POWDER_RANGE,
     )
 
+
+#: the validity of 3D-RFT laws (Agarwal, Goldman and Kamrin 2023; ``RFT3DLaw.from_medium``):
+#: the reference gives only the internal-friction range its medium scale was fitted over
+AGARWAL2023_RANGE = ValidityRange(
+    medium="granular media of internal friction coefficient about 0.3..0.9 (the range the "
+    "medium scale xi_n was fitted over)",
+    notes="Agarwal, Goldman and Kamrin (2023), PNAS 120 e2214017120: beta, gamma, psi, depth, "
+    "speed and gravity ranges of its validation: not published in the sources terradyn "
+    "transcribes (reference/literature.md s. 3), so they are not checked; xi_n scales with "
+    "rho g by construction",
+)
 
 _PRESETS = {
     "li2013-generic": (_li2013_generic, "Li 2013 generic law, zeta N/cm^3 (default 1)"),

@@ -1,9 +1,9 @@
 """Material JSON files.
 
-Format (version 1)::
+Format (schema version 2)::
 
     {
-      "format": "terradyn-material", "version": 1,
+      "format": "terradyn-material", "schema_version": 2,
       "name": "li2013-generic",
       "law": "fourier2d",
       "units": "N/cm^3",
@@ -24,6 +24,27 @@ material has ``"law": "rft3d"`` and ``coefficients`` ``{"xi": {"n": xi_n},
 
 ``coefficients`` maps a component (A, B, C, D) to ``"m,n": value``.  Units of
 the coefficients are one of :data:`STRESS_GRADIENT_UNITS`.
+
+Schema versions: a file without ``"schema_version"`` is version 1 (it may say
+``"version": 1``, the older spelling); version 2 adds two optional fields, and
+any other version is refused, naming it.
+
+* ``"ensemble"`` (:class:`terradyn.ensemble.LawEnsemble`), compact: the term
+  names once, the members as a list of lists in the file's ``units``::
+
+      "ensemble": {"method": "bootstrap-trials", "seed": 0,
+                   "terms": ["A[0,0]", ...],
+                   "coefficients": [[0.206, ...], ...],
+                   "cohesive_offsets_Pa": [812.0, ...],
+                   "covariance": null}
+
+  (``method: "covariance"``: one row of ``coefficients``, the centre, and
+  ``covariance`` in ``units`` squared; ``cohesive_offsets_Pa`` absent or null).
+* ``"validity"`` (:class:`terradyn.validity.ValidityRange`), ranges as
+  ``[low, high]`` or null: ``attack_angle_deg``, ``intrusion_angle_deg``,
+  ``depth_m``, ``speed_m_s``, ``gravity_m_s2``; ``medium`` and ``notes`` text.
+
+No NaN is ever written (``allow_nan=False``; the values refuse NaN).
 """
 
 from __future__ import annotations
@@ -32,18 +53,29 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
+
 from terradyn.checks import check_choice
+from terradyn.ensemble import ENSEMBLE_METHODS, LawEnsemble
 from terradyn.io.atomic import write_text_atomic
 from terradyn.laws import LAW_KINDS
 from terradyn.material import EARTH_GRAVITY, Material
+from terradyn.validity import ValidityRange
 
 __all__ = [
+    "SCHEMA_VERSION",
     "STRESS_GRADIENT_UNITS",
     "material_from_dict",
     "material_to_dict",
+    "material_to_text",
     "read_material",
     "write_material",
 ]
+
+#: the schema version this terradyn writes (it reads 1 and 2)
+SCHEMA_VERSION = 2
+#: schema versions this terradyn reads
+READ_VERSIONS = (1, 2)
 
 #: accepted units of stress per unit depth, with their value in N/m^3
 STRESS_GRADIENT_UNITS = {"N/m^3": 1.0, "kN/m^3": 1.0e3, "N/cm^3": 1.0e6, "N/mm^3": 1.0e9}
@@ -70,11 +102,135 @@ def _fail(source, message):
 
 #: the top-level fields of a material file (``format`` and ``version`` optional)
 FIELDS = (
-    "format", "version", "name", "law", "units", "coefficients",
+    "format", "schema_version", "version", "name", "law", "units", "coefficients",
     "citation", "notes", "gravity_m_s2", "provenance",
     *(key for key, _, _ in _OPTIONAL_FIELDS),
     *_LEGACY_KEYS,
+    "ensemble", "validity",
 )  # fmt: skip
+
+#: fields that need schema version 2
+_VERSION_2_FIELDS = ("ensemble", "validity")
+#: the ranges of the "validity" field: (file key, ValidityRange attribute, to SI)
+_VALIDITY_RANGES = (
+    ("attack_angle_deg", "attack_angle", math.pi / 180),
+    ("intrusion_angle_deg", "intrusion_angle", math.pi / 180),
+    ("depth_m", "depth", 1.0),
+    ("speed_m_s", "speed", 1.0),
+    ("gravity_m_s2", "gravity", 1.0),
+)
+_VALIDITY_FIELDS = (*(key for key, _, _ in _VALIDITY_RANGES), "medium", "notes")
+_ENSEMBLE_FIELDS = (
+    "method", "seed", "terms", "coefficients", "cohesive_offsets_Pa", "covariance",
+)  # fmt: skip
+
+
+def _is_number(value):
+    return not isinstance(value, bool) and isinstance(value, int | float) and math.isfinite(value)
+
+
+def _number_array(source, where, value, ndim):
+    """A finite float array of ``ndim`` dimensions from nested JSON lists."""
+
+    def fail():
+        shape = "a list of numbers" if ndim == 1 else "a list of equal-length lists of numbers"
+        _fail(source, f"{where}: expected {shape} (finite), got {str(value)[:60]}")
+
+    if not isinstance(value, list) or not value:
+        fail()
+    rows = value if ndim == 2 else [value]
+    width = None
+    for row in rows:
+        if not isinstance(row, list) or not all(_is_number(v) for v in row):
+            fail()
+        if width is not None and len(row) != width:
+            fail()
+        width = len(row)
+    return np.array(value, dtype=float)
+
+
+def _ensemble_from_dict(source, data, scale):
+    where = "field 'ensemble'"
+    if not isinstance(data, dict):
+        _fail(source, f"{where}: expected an object")
+    unknown = [key for key in data if key not in _ENSEMBLE_FIELDS]
+    if unknown:
+        _fail(source, f"{where}: unknown field(s) {unknown}; expected {list(_ENSEMBLE_FIELDS)}")
+    method = data.get("method")
+    check_choice(
+        method, ENSEMBLE_METHODS, "field 'ensemble.method'", what="method", where=source,
+        error=MaterialFileError,
+    )  # fmt: skip
+    seed = data.get("seed")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int)):
+        _fail(source, f"field 'ensemble.seed': expected an integer or null, got {seed!r}")
+    terms = data.get("terms")
+    if not isinstance(terms, list) or not terms or not all(isinstance(t, str) for t in terms):
+        _fail(source, "field 'ensemble.terms': expected a list of term names")
+    coefficients = _number_array(
+        source, "field 'ensemble.coefficients'", data.get("coefficients"), 2
+    )
+    offsets = data.get("cohesive_offsets_Pa")
+    if offsets is not None:
+        offsets = _number_array(source, "field 'ensemble.cohesive_offsets_Pa'", offsets, 1)
+    covariance = data.get("covariance")
+    if covariance is not None:
+        covariance = _number_array(source, "field 'ensemble.covariance'", covariance, 2) * scale**2
+    try:
+        return LawEnsemble(terms, coefficients * scale, offsets, method, seed, covariance)
+    except (TypeError, ValueError) as error:
+        _fail(source, f"{where}: {error}")
+
+
+def _validity_from_dict(source, data):
+    where = "field 'validity'"
+    if not isinstance(data, dict):
+        _fail(source, f"{where}: expected an object")
+    unknown = [key for key in data if key not in _VALIDITY_FIELDS]
+    if unknown:
+        _fail(source, f"{where}: unknown field(s) {unknown}; expected {list(_VALIDITY_FIELDS)}")
+    values = {}
+    for key, attribute, scale in _VALIDITY_RANGES:
+        pair = data.get(key)
+        if pair is None:
+            continue
+        if not (isinstance(pair, list) and len(pair) == 2 and all(_is_number(v) for v in pair)):
+            _fail(source, f"field 'validity.{key}': expected [low, high] or null, got {pair!r}")
+        values[attribute] = (pair[0] * scale, pair[1] * scale)
+    for key in ("medium", "notes"):
+        text = data.get(key, "")
+        if not isinstance(text, str):
+            _fail(source, f"field 'validity.{key}': expected a string, got {text!r}")
+        values[key] = text
+    try:
+        return ValidityRange(**values)
+    except (TypeError, ValueError) as error:
+        _fail(source, f"{where}: {error}")
+
+
+def _validity_to_dict(validity):
+    data = {}
+    for key, attribute, scale in _VALIDITY_RANGES:
+        pair = getattr(validity, attribute)
+        data[key] = None if pair is None else [pair[0] / scale, pair[1] / scale]
+    data["medium"] = validity.medium
+    data["notes"] = validity.notes
+    return data
+
+
+def _ensemble_to_dict(ensemble, scale):
+    return {
+        "method": ensemble.method,
+        "seed": ensemble.seed,
+        "terms": list(ensemble.terms),
+        "coefficients": (ensemble.coefficients / scale).tolist(),
+        "cohesive_offsets_Pa": None
+        if ensemble.cohesive_offsets is None
+        else ensemble.cohesive_offsets.tolist(),
+        "covariance": None if ensemble.covariance is None else (
+            ensemble.covariance / scale**2
+        ).tolist(),
+    }
 
 
 def material_from_dict(data, *, source="material"):
@@ -99,6 +255,20 @@ def material_from_dict(data, *, source="material"):
         _fail(source, f"field 'format': expected 'terradyn-material', got {data['format']!r}")
     if data.get("version", 1) != 1:
         _fail(source, f"field 'version': this terradyn reads version 1, got {data['version']!r}")
+    schema = data.get("schema_version", 1)
+    if isinstance(schema, bool) or schema not in READ_VERSIONS:
+        _fail(
+            source,
+            f"field 'schema_version': this terradyn reads schema versions "
+            f"{list(READ_VERSIONS)}, got {schema!r}",
+        )
+    if schema < 2:
+        newer = [key for key in _VERSION_2_FIELDS if key in data]
+        if newer:
+            _fail(
+                source,
+                f"field(s) {newer}: need schema_version 2, the file is version {schema}",
+            )
     law_kind = data.get("law")
     check_choice(
         law_kind, sorted(LAW_KINDS), "field 'law'", what="law", where=source,
@@ -154,15 +324,24 @@ def material_from_dict(data, *, source="material"):
             expected = "a positive number" if positive else "a number >= 0"
             _fail(source, f"field '{key}': expected {expected}, got {value!r}")
         optional[attribute] = float(value)
-    return Material(
-        name=name,
-        law=law,
-        citation=str(data.get("citation", "")),
-        notes=str(data.get("notes", "")),
-        gravity=float(gravity),
-        provenance=provenance,
-        **optional,
-    )
+    if data.get("ensemble") is not None:
+        optional["ensemble"] = _ensemble_from_dict(
+            source, data["ensemble"], STRESS_GRADIENT_UNITS[units]
+        )
+    if data.get("validity") is not None:
+        optional["validity"] = _validity_from_dict(source, data["validity"])
+    try:
+        return Material(
+            name=name,
+            law=law,
+            citation=str(data.get("citation", "")),
+            notes=str(data.get("notes", "")),
+            gravity=float(gravity),
+            provenance=provenance,
+            **optional,
+        )
+    except (TypeError, ValueError) as error:
+        _fail(source, str(error))
 
 
 def material_to_dict(material, *, units="N/cm^3"):
@@ -170,7 +349,7 @@ def material_to_dict(material, *, units="N/cm^3"):
     check_choice(units, STRESS_GRADIENT_UNITS, "units", what="unit")
     data = {
         "format": "terradyn-material",
-        "version": 1,
+        "schema_version": SCHEMA_VERSION,
         "name": material.name,
         "law": material.law.kind,
         "units": units,
@@ -184,6 +363,12 @@ def material_to_dict(material, *, units="N/cm^3"):
         value = getattr(material, attribute, None)
         if value is not None and not (attribute == "cohesive_offset" and value == 0):
             data[key] = value
+    ensemble = getattr(material, "ensemble", None)
+    if ensemble is not None:
+        data["ensemble"] = _ensemble_to_dict(ensemble, STRESS_GRADIENT_UNITS[units])
+    validity = getattr(material, "validity", None)
+    if validity is not None:
+        data["validity"] = _validity_to_dict(validity)
     return data
 
 
@@ -211,5 +396,28 @@ def read_material(path):
 
 def write_material(material, path, *, units="N/cm^3"):
     """Write a material as JSON, atomically.  Returns the path."""
-    text = json.dumps(material_to_dict(material, units=units), indent=2, allow_nan=False)
-    return write_text_atomic(path, text + "\n")
+    return write_text_atomic(path, material_to_text(material, units=units))
+
+
+def material_to_text(material, *, units="N/cm^3"):
+    """The JSON text of a material: indented, the ensemble's rows one per line."""
+    data = material_to_dict(material, units=units)
+    rows = {}
+    ensemble = data.get("ensemble")
+    if ensemble is not None:
+        for key in ("coefficients", "covariance"):
+            if ensemble[key] is not None:
+                tokens = []
+                for row in ensemble[key]:
+                    token = f"@row{len(rows)}@"
+                    rows[token] = json.dumps(row, allow_nan=False)
+                    tokens.append(token)
+                ensemble[key] = tokens
+        if ensemble["cohesive_offsets_Pa"] is not None:
+            token = f"@row{len(rows)}@"
+            rows[token] = json.dumps(ensemble["cohesive_offsets_Pa"], allow_nan=False)
+            ensemble["cohesive_offsets_Pa"] = token
+    text = json.dumps(data, indent=2, allow_nan=False)
+    for token, row in rows.items():
+        text = text.replace(f'"{token}"', row, 1)
+    return text + "\n"
