@@ -13,6 +13,15 @@ import numpy as np
 import pytest
 
 import terradyn as td
+from terradyn import validity
+
+
+@pytest.fixture(autouse=True)
+def _own_validity_warnings():
+    """Every test sees the validity warnings of its own calls: terradyn.validity warns once
+    per (material, quantity) in a process, so without this a test's warnings would depend
+    on which tests ran before it."""
+    validity.forget_warnings()
 
 
 @pytest.fixture(scope="session")

@@ -20,6 +20,8 @@ def _closed_form(m, g, area, v0, alpha=1.0e6):
 
 
 def test_json_contract(capsys):
+    # li2013-generic was measured on Earth: carried to the Moon, its gravity is flagged
+    # (issue 11 item 3, terradyn.gravity.at_gravity)
     code = main(
         [
             "land",
@@ -46,7 +48,9 @@ def test_json_contract(capsys):
     area = 48 / 2 * 0.15**2 * np.sin(2 * np.pi / 48)  # default disk: 48-gon bottom
     assert data["sinkage_m"] == pytest.approx(_closed_form(100.0, 1.62, area, 0.5), rel=1e-7)
     assert data["peak_force_N"] > 0 and data["stop_time_s"] > 0
-    assert data["warnings"] == []
+    assert data["warnings"] == [
+        "gravity 1.62 m/s^2 differs from the measured 9.81 m/s^2 of li2013-generic"
+    ]
 
 
 def test_fast_landing_reports_the_froude_warning(capsys):
@@ -66,7 +70,11 @@ def test_fast_landing_reports_the_froude_warning(capsys):
     )
     captured = capsys.readouterr()
     data = json.loads(captured.out)
-    assert "Fr = v^2/(g L) = 8.25" in data["warnings"][0]
+    # first the gravity of the Earth-measured law carried to the Moon (issue 11), then Fr
+    assert data["warnings"][0] == (
+        "gravity 1.62 m/s^2 differs from the measured 9.81 m/s^2 of li2013-generic"
+    )
+    assert "Fr = v^2/(g L) = 8.25" in data["warnings"][1]
     assert "terradyn: warning:" in captured.err
 
 

@@ -116,8 +116,8 @@ def test_unknown_quantities_are_refused_naming_them():
         check(_measured(), sinkage=0.1)
 
 
-def test_froude_number():
-    assert validity.froude_number(1.0, 9.81, 0.1) == pytest.approx(1.0 / 0.981, rel=1e-15)
+def test_the_froude_limit_is_the_inertial_one_of_the_medium_module():
+    assert validity.FROUDE_LIMIT == td.medium.INERTIAL_FROUDE == 1.5  # literature.md s. 5
 
 
 @pytest.mark.parametrize(

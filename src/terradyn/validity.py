@@ -24,7 +24,8 @@ range, once per (material, quantity):
 * ``froude_number`` [-]: above :data:`FROUDE_LIMIT` = 1.5, for every material
   (with or without a range): above it inertial drag, not quasi-static
   friction, dominates impacts (DEM, Sunday et al. 2022;
-  ``reference/literature.md`` s. 5).  :func:`froude_number` computes it.
+  ``reference/literature.md`` s. 5).  :func:`terradyn.medium.froude_number`
+  computes it.
 
 "Once" is per material name, gravity and range: the same preset loaded twice
 warns once; :func:`forget_warnings` starts afresh.
@@ -46,10 +47,10 @@ __all__ = [
     "ValidityWarning",
     "check",
     "forget_warnings",
-    "froude_number",
 ]
 
-#: Froude number v^2 / (g L) above which inertial drag dominates impacts [-]
+#: Froude number v^2 / (g L) above which inertial drag dominates impacts [-]; the same
+#: limit as :data:`terradyn.medium.INERTIAL_FROUDE` (a layer above; a test pins them equal)
 FROUDE_LIMIT = 1.5
 #: the ranges a ValidityRange holds (SI units, radians)
 RANGES = ("attack_angle", "intrusion_angle", "depth", "speed", "gravity")
@@ -145,26 +146,6 @@ class ValidityRange:
             f"g {show('gravity', 1.0, 'm/s^2')}",
         ]
         return "; ".join(parts)
-
-
-def froude_number(speed, gravity, length):
-    """Froude number ``v^2 / (g L)`` [-].
-
-    Parameters
-    ----------
-    speed : array_like
-        [m/s].
-    gravity : float
-        [m/s^2].
-    length : float
-        Size of the body along the motion [m].
-
-    Examples
-    --------
-    >>> round(float(froude_number(1.0, 1.62, 0.1)), 3)
-    6.173
-    """
-    return np.asarray(speed, dtype=float) ** 2 / (float(gravity) * float(length))
 
 
 def forget_warnings():

@@ -54,10 +54,12 @@ import numpy as np
 
 from terradyn._version import __version__
 from terradyn.conventions import N_PER_CM3
+from terradyn.ensemble import LawEnsemble
 from terradyn.fitting.cohesive_offset import fit_cohesive_offset
 from terradyn.fitting.table import AlphaTable
 from terradyn.laws import FourierLaw, design_matrix, term_set
-from terradyn.material import Material
+from terradyn.material import EARTH_GRAVITY, Material
+from terradyn.validity import ValidityRange
 
 __all__ = [
     "BOOTSTRAP_METHODS",
@@ -205,7 +207,7 @@ class FitResult:
 
 def _component_fit(terms, table, values, name):
     if not terms:
-        return np.zeros(0), np.zeros(0), np.zeros_like(values), None
+        return np.zeros(0), np.zeros(0), np.zeros_like(values), None, ()
     missing = undetermined_terms(terms, table.attack_angle, table.intrusion_angle)
     if missing:
         raise ValueError(
@@ -222,7 +224,7 @@ def _component_fit(terms, table, values, name):
         errors = np.sqrt(np.diag(inverse) * (residual @ residual) / dof)
     else:
         errors = np.full(len(terms), np.nan)
-    return coefficients, errors, residual, np.linalg.pinv(matrix)
+    return coefficients, errors, residual, np.linalg.pinv(matrix), tuple(terms)
 
 
 def _bootstrap_means(table, resamples, rng, names=("alpha_x", "alpha_z")):
@@ -275,6 +277,106 @@ def _residual_means(centre, fitted, rank, resamples, rng):
     scale = np.where(dof > 0, np.sqrt(cells / np.maximum(dof, 1)), 0.0)
     draw = np.floor(rng.random((resamples, cells)) * cells).astype(int)
     return fitted[None] + scale[None, None, :] * residual[draw]
+
+
+def _ensemble(method, samples, offsets, seed, fits, ordered, cells, components, notes):
+    """The fitted material's :class:`LawEnsemble`: the bootstrap members (with the
+    replicate cohesive offsets when the material carries the estimate), else the
+    classical covariance of the coefficients; None, with a note, when neither can
+    say anything (no residual degrees of freedom)."""
+    starved = [label for part, label in components if part and cells - len(part) <= 0]
+    if method in ("trials", "residuals"):
+        if method == "residuals" and starved:
+            notes.append(
+                f"no ensemble: the residual bootstrap cannot vary {starved} (no residual "
+                "degrees of freedom), so the material carries no uncertainty"
+            )
+            return None
+        if offsets is not None and not np.isfinite(offsets).all():
+            offsets = None
+        integer_seed = seed if isinstance(seed, int | np.integer) else None
+        return LawEnsemble(ordered, samples, offsets, f"bootstrap-{method}", integer_seed)
+    if starved:
+        notes.append(
+            f"no ensemble: without a bootstrap the coefficient covariance needs residual "
+            f"degrees of freedom, which {starved} do not have"
+        )
+        return None
+    return LawEnsemble(
+        ordered, [[dict(_named(fits))[t] for t in ordered]], None, "covariance", None,
+        _coefficient_covariance(fits, ordered, cells),
+    )  # fmt: skip
+
+
+def _named(fits):
+    """``(term, coefficient)`` pairs of both components' fits."""
+    pairs = []
+    for key in ("z", "x"):
+        coefficients, terms = fits[key][0], fits[key][4]
+        pairs.extend(zip(terms, coefficients, strict=True))
+    return pairs
+
+
+def _coefficient_covariance(fits, ordered, cells):
+    """Classical covariance of the least-squares coefficients [N^2/m^6], in the order of
+    ``ordered``: ``s_k^2 (X_k^T X_k)^-1`` per component k, and between the components
+    ``s_xz P_x P_z^T`` (``P`` the pseudo-inverses, ``s_xz = r_x . r_z / sqrt(dof_x
+    dof_z)``: the x and z slopes of a cell come from the same trials)."""
+    blocks = {}
+    for key in ("x", "z"):
+        _, _, residual, pinv, terms = fits[key]
+        if not terms:
+            continue
+        blocks[key] = (terms, pinv, residual, cells - len(terms))
+    size = len(ordered)
+    covariance = np.zeros((size, size))
+    index = {t: i for i, t in enumerate(ordered)}
+    for a in blocks:
+        for b in blocks:
+            terms_a, pinv_a, residual_a, dof_a = blocks[a]
+            terms_b, pinv_b, residual_b, dof_b = blocks[b]
+            scale = float(residual_a @ residual_b) / math.sqrt(dof_a * dof_b)
+            rows = [index[t] for t in terms_a]
+            columns = [index[t] for t in terms_b]
+            covariance[np.ix_(rows, columns)] = scale * (pinv_a @ pinv_b.T)
+    return (covariance + covariance.T) / 2
+
+
+def _measured_range(table):
+    """The :class:`ValidityRange` of the experiments behind ``table``: the cells' beta
+    and gamma, the sample depths and speeds recorded by
+    :func:`terradyn.fitting.alpha_table`, Earth's gravity (the fitted material's)."""
+    metadata = table.metadata
+
+    def parsed(key, scale):
+        text = str(metadata.get(key, ""))
+        try:
+            low, high = (float(v) * scale for v in text.split(".."))
+        except ValueError:
+            return None
+        return (low, high) if math.isfinite(low) and math.isfinite(high) else None
+
+    depth = parsed("sample_depths_cm", 0.01)
+    speed = parsed("speed_cm_s", 0.01)
+    window = metadata.get("depth_window_cm", "")
+    notes = [
+        f"measured on {len(table)} (beta, gamma) cells",
+        f"depth window {window} cm" if window else "depth window not recorded",
+        "sample depths and speeds from the trials that entered the lines"
+        if depth is not None
+        else "sample depths and speeds not recorded in the table",
+        f"gravity: {EARTH_GRAVITY:g} m/s^2 assumed (the fitted material's; the manifest "
+        "does not record it)",
+    ]
+    return ValidityRange(
+        attack_angle=(float(table.attack_angle.min()), float(table.attack_angle.max())),
+        intrusion_angle=(float(table.intrusion_angle.min()), float(table.intrusion_angle.max())),
+        depth=depth,
+        speed=speed,
+        gravity=(EARTH_GRAVITY, EARTH_GRAVITY),
+        medium=str(metadata.get("medium", "") or metadata.get("source", "")),
+        notes="; ".join(notes),
+    )
 
 
 def _r_squared(residual, values):
@@ -507,6 +609,7 @@ def fit_law(
     intervals = {t: (float("nan"), float("nan")) for t in ordered}
     cohesive_offset_interval = (float("nan"), float("nan"))
     method = "none"
+    resampled = None  # the bootstrap replicates of the cohesive offset [Pa]
     if bootstrap:
         single = int(np.sum(table.trial_count < 2))
         if bootstrap_method == "auto":
@@ -570,6 +673,10 @@ def fit_law(
     )  # fmt: skip
     if rule == "not estimated":
         reason = rule_note + ": the material gets 0 Pa"
+    ensemble = _ensemble(
+        method, samples, resampled if material_cohesive_offset > 0 else None, seed, fits,
+        ordered, cells, components, notes,
+    )  # fmt: skip
     when = date or datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
     synthetic = table.metadata.get("synthetic") == "true"
     bootstrap_text = {
@@ -662,6 +769,8 @@ def fit_law(
         notes=text,
         provenance=provenance,
         cohesive_offset=material_cohesive_offset,
+        ensemble=ensemble,
+        validity=_measured_range(table),
     )
     return FitResult(
         material=material,

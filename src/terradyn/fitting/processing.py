@@ -160,7 +160,18 @@ def _intrusion_line(data, trial, depth_window, subtract_rod, min_depth_span, int
             f"{low * 100:g}..{high * 100:g} cm"
         )
     # alpha_x is drag: -Fx per unit area and depth
-    return fit_line(depth[inside], stress[inside] * np.array([-1.0, 1.0]), intercept=intercept)
+    line = fit_line(depth[inside], stress[inside] * np.array([-1.0, 1.0]), intercept=intercept)
+    return line, (float(depth[inside].min()), float(depth[inside].max()))
+
+
+def _medium(data):
+    """What the dataset measured: the manifest's ``medium`` line, else what it says it is."""
+    medium = str(data.metadata.get("medium", "")).strip()
+    if medium:
+        return medium
+    if data.synthetic:
+        return f"SYNTHETIC virtual experiments of law {data.metadata.get('law', '?')}"
+    return f"the medium of {data.source or 'an in-memory dataset'} (no 'medium' in the manifest)"
 
 
 def _steady_stress(data, trial, steady_fraction, subtract_rod):
@@ -248,6 +259,8 @@ def alpha_table(
     seen = {}  # (cell key, repeat, drag depth key) -> trial id
     ledger = {}  # trial id -> TrialUse
     refused_in = {}  # cell key -> [reason]
+    sampled = []  # depths of the samples that entered a line [m] (range ends per trial)
+    speeds = []  # speeds of the plate trials that entered a line [m/s]
     for trial in data.plates():
         # cells keyed as the rod pairing keys them (grid_key: angles rounded to 1e-9 rad)
         beta_key, gamma_key, depth_key = grid_key(
@@ -276,6 +289,9 @@ def alpha_table(
             ledger[trial.trial_id] = TrialUse(trial.trial_id, "plate", "refused", line)
             refused_in.setdefault(cell, []).append(line)
             continue
+        line, depths_used = line
+        sampled.extend(depths_used)
+        speeds.append(trial.speed)
         units.setdefault(cell, {})[trial.repeat] = line
         ledger[trial.trial_id] = TrialUse(
             trial.trial_id, "plate", "used", f"one slope at {_cell_text(trial)}, "
@@ -292,6 +308,8 @@ def alpha_table(
         units.setdefault(cell, {})[repeat] = fit_line(
             depths, np.array([p[1] for p in points]), intercept=intercept
         )
+        sampled.extend(depths.tolist())
+        speeds.extend(p[2].speed for p in points)
         for depth, _, trial in points:
             ledger[trial.trial_id] = TrialUse(
                 trial.trial_id, "plate", "grouped",
@@ -348,6 +366,10 @@ def alpha_table(
         "intercept": intercept,
         "trials_written": str(len(data.trials)),
         "trials_refused": str(sum(e.status == "refused" for e in ledger.values())),
+        # the range the table was measured on (terradyn.validity, via fit_law)
+        "sample_depths_cm": f"{min(sampled) * 100:.6g}..{max(sampled) * 100:.6g}",
+        "speed_cm_s": f"{min(speeds) * 100:.6g}..{max(speeds) * 100:.6g}",
+        "medium": _medium(data),
     }
     return AlphaTable(
         np.array([angles[c][0] for c in cells]),
