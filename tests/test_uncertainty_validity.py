@@ -210,3 +210,20 @@ def test_bad_validity_fields_are_refused_naming_them():
             material_from_dict(dict(base, validity=change), source="v.json")
     loaded = material_from_dict(dict(base, validity={"intrusion_angle_deg": [0, 90]}))
     assert loaded.validity.intrusion_angle == pytest.approx((0.0, math.pi / 2), rel=1e-15)
+
+
+def test_the_materials_command_prints_every_presets_range_and_ensemble(capsys):
+    from terradyn.cli.main import main
+
+    assert main(["materials"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    measured = [line.strip() for line in lines if line.strip().startswith("measured:")]
+    assert len(measured) == len(td.materials.names())
+    by_name = dict(zip(td.materials.names(), measured, strict=True))
+    assert by_name["demo-powder"] == (
+        "measured: beta -90..90 deg; gamma 0..90 deg; speed 1 cm/s; g 9.81 m/s^2; "
+        "not published: depth; ensemble: none"
+    )
+    assert by_name["li2013-generic"] == (
+        "measured: g 9.81 m/s^2; not published: beta, gamma, depth, speed; ensemble: none"
+    )

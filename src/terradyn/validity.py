@@ -128,24 +128,32 @@ class ValidityRange:
                 raise TypeError(f"{name}: expected a string, got {getattr(self, name)!r}")
 
     def describe(self):
-        """One line: every range in degrees, cm, cm/s and m/s^2 ("not published"
-        where the source gives none)."""
+        """One line: the ranges in degrees, cm, cm/s and m/s^2, then those the source
+        does not give ("not published: ...").
 
-        def show(name, scale, unit):
+        Examples
+        --------
+        >>> ValidityRange(intrusion_angle=(0.0, np.pi / 2), speed=(0.01, 0.01)).describe()
+        'gamma 0..90 deg; speed 1 cm/s; not published: beta, depth, g'
+        """
+        shown, missing = [], []
+        for name, label, scale, unit in (
+            ("attack_angle", "beta", 180 / math.pi, "deg"),
+            ("intrusion_angle", "gamma", 180 / math.pi, "deg"),
+            ("depth", "depth", 100.0, "cm"),
+            ("speed", "speed", 100.0, "cm/s"),
+            ("gravity", "g", 1.0, "m/s^2"),
+        ):
             pair = getattr(self, name)
             if pair is None:
-                return "not published"
+                missing.append(label)
+                continue
             low, high = (v * scale for v in pair)
-            return f"{low:.4g} {unit}" if low == high else f"{low:.4g}..{high:.4g} {unit}"
-
-        parts = [
-            f"beta {show('attack_angle', 180 / math.pi, 'deg')}",
-            f"gamma {show('intrusion_angle', 180 / math.pi, 'deg')}",
-            f"depth {show('depth', 100.0, 'cm')}",
-            f"speed {show('speed', 100.0, 'cm/s')}",
-            f"g {show('gravity', 1.0, 'm/s^2')}",
-        ]
-        return "; ".join(parts)
+            text = f"{low:.4g}" if low == high else f"{low:.4g}..{high:.4g}"
+            shown.append(f"{label} {text} {unit}")
+        if missing:
+            shown.append("not published: " + ", ".join(missing))
+        return "; ".join(shown)
 
 
 def forget_warnings():
