@@ -102,7 +102,7 @@ def test_a_run_that_fails_before_computing_leaves_no_manifest(spec, tmp_path, mo
         raise MemoryError("Unable to allocate 80 GiB")
 
     folder = tmp_path / "run"
-    monkeypatch.setattr(sweeps, "_compute", out_of_memory)
+    monkeypatch.setattr(sweeps, "chunk_columns", out_of_memory)
     with pytest.raises(MemoryError):
         sweep(spec, output=folder, chunk_size=4)
     assert not folder.exists()

@@ -1,7 +1,7 @@
 """Extremes of a sweep table: top and bottom shapes, and the Pareto front.
 
 All functions take the sweep table (a :class:`pyarrow.Table` or a mapping of
-column name to array, see :mod:`terradyn.design.sweeps`) and return row
+column name to array, its columns in :mod:`terradyn.design.sweep_metrics`) and return row
 indices into it, so the caller can take any columns it likes.
 """
 

@@ -1,0 +1,191 @@
+"""The metrics of one sweep chunk: forces at all depths -> the table's columns.
+
+A chunk is a run of consecutive shape indices of a family, computed as one
+batch: the shapes' bodies are built at once, and the batched kernel
+(:mod:`terradyn.design.kernel`) gives their force-depth curves for each
+intrusion angle, with shadowing when the spec asks for it.  Per shape and
+angle the table holds:
+
+============== ==========================================================
+column         meaning
+============== ==========================================================
+shape          index of the shape in its family
+gamma_deg      intrusion angle [deg] (90 = straight down)
+fz_N, fx_N     vertical / horizontal force at the final depth [N]
+fz_peak_N      largest vertical force over the intrusion [N]
+fx_peak_N      horizontal force where its magnitude is largest [N]
+area_m2        contact area: surface area of the bottom curve below the
+               free surface at the final depth [m^2] (the top edge, where
+               the leg attaches, is not counted)
+stress_Pa      ``fz_N / area_m2`` [Pa] (NaN when nothing is submerged)
+work_J         ``integral of Fz d(depth)`` over the intrusion, trapezoid
+               rule [J]
+section_m2     area enclosed by the outline in the x-z plane [m^2]
+control_k_cm   depth of free control point k below the top edge [cm]
+============== ==========================================================
+
+Forces are per footpad of the family's out-of-plane ``width`` (default 1 cm).
+With ``keep_curves`` a chunk also gives the long-format curves
+``shape, gamma_deg, depth_m, fx_N, fz_N``.  Nothing here touches files or
+processes: :mod:`terradyn.design.sweeps` runs the chunks and stores them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import trapezoid
+
+from terradyn.design.families import FootpadFamily, enclosed_area
+from terradyn.design.kernel import submersion_of, translation_force_curves
+from terradyn.design.sweep_spec import SweepSpec
+from terradyn.kinematics import direction_from_intrusion_angle
+
+__all__ = ["ChunkJob", "chunk_columns", "sweep_chunk"]
+
+
+@dataclass(frozen=True)
+class ChunkJob:
+    """What a worker needs of a :class:`SweepSpec` to compute chunks.
+
+    ``material`` is the whole Material (it pickles), so that its cohesive
+    offset reaches the kernel; ``depths`` [m] and ``intrusion_angles_deg``
+    [deg] are the spec's, computed once.
+    """
+
+    family: FootpadFamily
+    material: object
+    intrusion_angles: tuple
+    intrusion_angles_deg: tuple
+    depths: np.ndarray
+    shadowing: bool
+    keep_curves: bool
+
+    @classmethod
+    def from_spec(cls, spec):
+        """The job of a :class:`SweepSpec`."""
+        return cls(
+            spec.family,
+            spec.material,
+            spec.intrusion_angles,
+            spec.intrusion_angles_deg,
+            spec.depths,
+            spec.shadowing,
+            spec.keep_curves,
+        )
+
+
+def sweep_chunk(spec, start, stop):
+    """Compute shapes ``start .. stop - 1`` of a sweep (all angles).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    start, stop : int
+        Shape index range, ``0 <= start < stop <= family.size``.
+
+    Returns
+    -------
+    columns : dict of str -> numpy.ndarray
+        The table's columns, rows ordered by shape then angle.
+    curves : dict of str -> numpy.ndarray or None
+        Long-format curves when ``spec.keep_curves``.
+    """
+    if not isinstance(spec, SweepSpec):
+        raise TypeError(f"spec: expected a SweepSpec, got {type(spec).__name__}")
+    size = spec.family.size
+    if not (0 <= int(start) < int(stop) <= size):
+        raise ValueError(f"start, stop: expected 0 <= start < stop <= {size}, got {start}, {stop}")
+    return chunk_columns(ChunkJob.from_spec(spec), start, stop)
+
+
+def chunk_columns(job, start, stop):
+    """:func:`sweep_chunk` on a checked :class:`ChunkJob` (what workers run).
+
+    Parameters
+    ----------
+    job : ChunkJob
+    start, stop : int
+        Shape index range (not checked).
+
+    Returns
+    -------
+    columns, curves
+        As :func:`sweep_chunk`.
+    """
+    family = job.family
+    indices = np.arange(int(start), int(stop), dtype=np.int64)
+    free = family.control_depths(indices)  # (B, m)
+    body = family.elements_from_depths(free)
+    depths = job.depths
+    bottom = np.arange(body.count) < family.n_elements  # (n,)
+    section = enclosed_area(body)
+    submersion = submersion_of(body, depths)  # the same for every angle
+    per_gamma = []
+    curves = []
+    for gamma in job.intrusion_angles:
+        direction = direction_from_intrusion_angle(gamma)
+        force, heights = translation_force_curves(
+            body,
+            job.material,
+            direction,
+            depths,
+            shadowing=job.shadowing,
+            submersion=submersion,
+        )
+        per_gamma.append(_angle_metrics(force, heights, body.areas, bottom, depths))
+        curves.append(force)
+    n_gamma = len(job.intrusion_angles)
+    columns = {
+        "shape": np.repeat(indices, n_gamma),
+        "gamma_deg": np.tile(np.asarray(job.intrusion_angles_deg), len(indices)),
+    }
+    for name in per_gamma[0]:
+        columns[name] = np.stack([g[name] for g in per_gamma], axis=1).ravel()
+    columns["section_m2"] = np.repeat(section, n_gamma)
+    free_cm = family.control_depths_cm(indices)
+    for k in range(family.n_free):
+        columns[f"control_{k + 1}_cm"] = np.repeat(free_cm[:, k], n_gamma)
+    curve_columns = None
+    if job.keep_curves:
+        curve_columns = _curve_columns(curves, indices, job.intrusion_angles_deg, depths)
+    return columns, curve_columns
+
+
+def _angle_metrics(force, heights, areas, bottom, depths):
+    """The per-shape metrics of one intrusion angle.
+
+    ``force`` (B, k, 2) [N] and ``heights`` (B, n) [m] from the kernel,
+    ``areas`` (B, n) [m^2], ``bottom`` (n,) marks the bottom curve's elements,
+    ``depths`` (k,) [m].  Returns the metric columns (B,) by name.
+    """
+    fx, fz = force[..., 0], force[..., 1]  # (B, k)
+    submerged = (heights < depths[-1]) & bottom
+    area = np.sum(areas * submerged, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        stress = np.where(area > 0, fz[:, -1] / np.where(area > 0, area, 1.0), np.nan)
+    peak_x = np.take_along_axis(fx, np.argmax(np.abs(fx), axis=1)[:, None], axis=1)[:, 0]
+    return {
+        "fz_N": fz[:, -1],
+        "fx_N": fx[:, -1],
+        "fz_peak_N": fz.max(axis=1),
+        "fx_peak_N": peak_x,
+        "area_m2": area,
+        "stress_Pa": stress,
+        "work_J": trapezoid(fz, depths, axis=1),
+    }
+
+
+def _curve_columns(curves, indices, intrusion_angles_deg, depths):
+    """Long-format curves of a chunk from the forces (B, k, 2) [N] per angle."""
+    stacked = np.stack(curves, axis=1)  # (B, G, k, 2)
+    n_gamma = len(intrusion_angles_deg)
+    k = len(depths)
+    return {
+        "shape": np.repeat(indices, n_gamma * k),
+        "gamma_deg": np.tile(np.repeat(np.asarray(intrusion_angles_deg), k), len(indices)),
+        "depth_m": np.tile(depths, len(indices) * n_gamma),
+        "fx_N": stacked[..., 0].ravel(),
+        "fz_N": stacked[..., 1].ravel(),
+    }

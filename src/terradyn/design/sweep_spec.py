@@ -1,0 +1,139 @@
+"""What a design sweep computes, and what a run of it returns.
+
+A sweep intrudes every shape of a footpad family at several angles: each
+shape is translated with its attack angle held (``beta = 0``: the top edge
+stays level) from first contact (its lowest point at the free surface) to
+``max_depth``, along ``(cos gamma, -sin gamma)`` for each intrusion angle
+``gamma``.  :class:`SweepSpec` holds everything that changes the sweep's
+table (its :meth:`SweepSpec.to_dict` is the manifest record a sweep folder is
+checked against); :class:`SweepResult` is the outcome of
+:func:`terradyn.design.sweep`.  The table's columns are computed by
+:mod:`terradyn.design.sweep_metrics`; runs are driven by
+:mod:`terradyn.design.sweeps`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from terradyn.design.families import FootpadFamily
+from terradyn.io.material_json import material_to_dict
+from terradyn.material import Material
+
+__all__ = ["DEFAULT_INTRUSION_ANGLES", "SweepResult", "SweepSpec"]
+
+#: intrusion angles of the powder study's footpad sweep (20, 45, 90 deg) [rad]
+DEFAULT_INTRUSION_ANGLES = tuple(float(v) for v in np.radians((20.0, 45.0, 90.0)))
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """What a sweep computes (everything that changes its table).
+
+    Parameters
+    ----------
+    family : FootpadFamily
+    material : Material
+    intrusion_angles : tuple of float
+        Intrusion angles [rad] in [-pi/2, pi/2].
+    max_depth : float
+        Final depth of each shape's lowest point [m], > 0.
+    n_depths : int
+        Depth samples from 0 to ``max_depth`` (inclusive), >= 2.
+    shadowing : bool
+    keep_curves : bool
+        Also keep force-depth curves (``curves.parquet``).
+    """
+
+    family: FootpadFamily
+    material: Material
+    intrusion_angles: tuple = DEFAULT_INTRUSION_ANGLES
+    max_depth: float = 0.05
+    n_depths: int = 101
+    shadowing: bool = True
+    keep_curves: bool = False
+
+    def __post_init__(self):
+        if not isinstance(self.family, FootpadFamily):
+            raise TypeError(f"family: expected a FootpadFamily, got {type(self.family).__name__}")
+        if not isinstance(self.material, Material):
+            raise TypeError(f"material: expected a Material, got {type(self.material).__name__}")
+        gammas = np.atleast_1d(np.asarray(self.intrusion_angles, dtype=float))
+        if gammas.ndim != 1 or gammas.size == 0:
+            raise ValueError(
+                f"intrusion_angles: expected a non-empty list of angles [rad], got {gammas}"
+            )
+        bad = ~np.isfinite(gammas) | (np.abs(gammas) > np.pi / 2 + 1e-12)
+        if np.any(bad):
+            raise ValueError(
+                "intrusion_angles: expected angles in [-90, 90] deg, got "
+                f"{np.degrees(gammas[bad]).round(6).tolist()} deg"
+            )
+        if len(set(gammas.tolist())) != gammas.size:
+            raise ValueError(
+                f"intrusion_angles: repeated angles in {np.degrees(gammas).round(6).tolist()}"
+            )
+        max_depth = float(self.max_depth)
+        if not np.isfinite(max_depth) or max_depth <= 0:
+            raise ValueError(f"max_depth: expected a positive final depth [m], got {max_depth}")
+        if isinstance(self.n_depths, bool) or int(self.n_depths) != self.n_depths:
+            raise TypeError(f"n_depths: expected an integer, got {self.n_depths!r}")
+        if int(self.n_depths) < 2:
+            raise ValueError(f"n_depths: expected at least 2 depth samples, got {self.n_depths}")
+        object.__setattr__(self, "intrusion_angles", tuple(float(g) for g in gammas))
+        object.__setattr__(self, "max_depth", max_depth)
+        object.__setattr__(self, "n_depths", int(self.n_depths))
+        object.__setattr__(self, "shadowing", bool(self.shadowing))
+        object.__setattr__(self, "keep_curves", bool(self.keep_curves))
+
+    @property
+    def depths(self):
+        """Depth samples of the lowest point [m], ``(n_depths,)``."""
+        return np.linspace(0.0, self.max_depth, self.n_depths)
+
+    @property
+    def intrusion_angles_deg(self):
+        """Intrusion angles [deg], rounded to 1e-9 deg (as in the table)."""
+        return tuple(float(v) for v in np.round(np.degrees(self.intrusion_angles), 9))
+
+    def to_dict(self):
+        """JSON-ready record of the sweep (the manifest's ``sweep`` entry)."""
+        return {
+            "family": self.family.to_dict(),
+            "material": material_to_dict(self.material),
+            "gammas_rad": list(self.intrusion_angles),
+            "max_depth_m": self.max_depth,
+            "n_depths": self.n_depths,
+            "shadowing": self.shadowing,
+            "keep_curves": self.keep_curves,
+            "attack_angle_rad": 0.0,
+        }
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Outcome of :func:`terradyn.design.sweep`.
+
+    Attributes
+    ----------
+    spec : SweepSpec
+    table : pyarrow.Table or None
+        The sweep table (None when ``load=False``).
+    curves : pyarrow.Table or None
+        Long table ``shape, gamma_deg, depth_m, fx_N, fz_N`` when kept and loaded.
+    directory : pathlib.Path or None
+        The output folder, if any.
+    chunks_total, chunks_computed, chunks_skipped : int
+        Chunk counts of this run (skipped = found finished on disk).
+    """
+
+    spec: SweepSpec
+    table: object
+    curves: object = None
+    directory: Path | None = None
+    chunks_total: int = 0
+    chunks_computed: int = 0
+    chunks_skipped: int = 0
