@@ -24,7 +24,7 @@ WORDS = (
     "report", "resolution", "rod", "samples", "scatter", "scheduler", "seed", "shadowing",
     "shape", "size", "speed", "speeds", "steady", "fraction", "steps", "stroke", "surface",
     "table", "terms", "thickness", "top", "unit", "width", "workers", "crush", "version",
-    "overwrite", "intercept", "span", "method",
+    "overwrite", "intercept", "span", "method", "robustness",
     "help",
 )  # fmt: skip
 

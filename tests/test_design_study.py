@@ -55,7 +55,7 @@ def test_summary_extremes_are_the_table_extremes(study):
     summary = result.summary_path.read_text()
     shapes, fz, stress = (table.column(n).to_numpy() for n in ("shape", "fz_N", "stress_Pa"))
     gammas = table.column("gamma_deg").to_numpy()
-    classes = classify_shapes(family.control_depths(shapes))
+    classes = classify_shapes(family, family.control_depths(shapes))
     for gamma in (20.0, 45.0, 90.0):
         rows = np.flatnonzero(gammas == gamma)
         best = rows[np.argmax(fz[rows])]
@@ -73,7 +73,7 @@ def test_findings_follow_the_table_not_the_text(study):
     # make a wedge the best in stress at every angle: finding 1 must flip to False
     shapes = table.column("shape").to_numpy()
     wedge = np.flatnonzero(
-        classify_shapes(family.control_depths(np.arange(family.size))) == "wedge"
+        classify_shapes(family, family.control_depths(np.arange(family.size))) == "wedge"
     )[0]
     stress = table.column("stress_Pa").to_numpy().copy()
     stress[shapes == wedge] = 10 * np.nanmax(stress)

@@ -30,6 +30,13 @@ interior control depth positive, the curve is strictly below the top edge for
 itself.  The outline is therefore always simple and no shape needs rejecting
 (``docs/design.md`` gives the argument; ``tests/test_design_families.py``
 checks it on every default member).
+
+``interpolant="cubic"`` uses the not-a-knot cubic spline instead (MATLAB's
+``spline``, one reading of the study's unnamed "splines"), which can overshoot:
+on the default family 2551 of 7776 curves rise above the top edge.  The curve
+is then clipped to the top edge, ``z = min(spline, 0)``: the pad is cut flush
+with its top edge where the spline would cross it (zero thickness there), so
+the outline stays weakly simple (it may touch the top edge, never cross it).
 """
 
 from __future__ import annotations
@@ -43,12 +50,17 @@ from terradyn.conventions import CM
 from terradyn.geometry.elements import Elements, segment_corners
 
 __all__ = [
+    "INTERPOLANTS",
     "FootpadFamily",
     "default_family",
     "enclosed_area",
+    "not_a_knot_coefficients",
     "pchip_coefficients",
     "pchip_slopes",
 ]
+
+#: bottom-curve interpolants of a family (see FootpadFamily)
+INTERPOLANTS = ("pchip", "cubic")
 
 _DENSE_PER_ELEMENT = 4  # dense samples per bottom element for the arc-length resampling
 
@@ -99,6 +111,17 @@ class FootpadFamily:
         Elements along the top edge (equal length).  One is enough: the edge
         is straight, its elements share one height, and any split gives the
         same forces.
+    interpolant : {"pchip", "cubic"}
+        The bottom curve through the control points: ``"pchip"`` (default,
+        shape preserving, never above the top edge) or ``"cubic"``, the
+        not-a-knot cubic spline (MATLAB's ``spline``) clipped to the top
+        edge: ``z(x) = min(spline(x), 0)``, so that where the spline would
+        rise above the top edge the pad is cut flush with it (zero thickness
+        there).
+    top_contact : bool
+        Allow a level of 0 (a control point on the top edge; the outline then
+        touches the top edge there, and a run of such points makes a plate of
+        zero thickness).  Off by default: every level must be > 0.
 
     Examples
     --------
@@ -119,8 +142,14 @@ class FootpadFamily:
     width: float = 1 * CM
     n_elements: int = 64
     top_elements: int = 1
+    interpolant: str = "pchip"
+    top_contact: bool = False
 
     def __post_init__(self):
+        if self.interpolant not in INTERPOLANTS:
+            raise ValueError(
+                f"interpolant: expected one of {list(INTERPOLANTS)}, got {self.interpolant!r}"
+            )
         length = positive(self.length, "length", unit="m")
         depth = positive(self.depth, "depth", unit="m")
         columns = _float_tuple(self.columns, "columns")
@@ -137,9 +166,12 @@ class FootpadFamily:
             )
         if not levels:
             raise ValueError("levels: expected at least one depth level [m]")
-        if np.any(np.diff(levels) <= 0) or levels[0] <= 0 or levels[-1] > depth * (1 + 1e-12):
+        shallowest_ok = levels[0] >= 0 if self.top_contact else levels[0] > 0
+        if np.any(np.diff(levels) <= 0) or not shallowest_ok or levels[-1] > depth * (1 + 1e-12):
+            bracket = "[" if self.top_contact else "("
             raise ValueError(
-                f"levels: expected distinct increasing depths in (0, depth={depth}] [m], got "
+                f"levels: expected distinct increasing depths in {bracket}0, depth={depth}] [m] "
+                "(a level of 0 needs top_contact=True), got "
                 f"{list(levels)}"
             )
         try:
@@ -169,6 +201,8 @@ class FootpadFamily:
             ("width", width),
             ("n_elements", n_elements),
             ("top_elements", top_elements),
+            ("interpolant", str(self.interpolant)),
+            ("top_contact", bool(self.top_contact)),
         ):
             object.__setattr__(self, name, value)
 
@@ -206,8 +240,14 @@ class FootpadFamily:
             yield self.control_depths(index)
 
     def to_dict(self):
-        """JSON-ready description [m]; :meth:`from_dict` inverts it."""
-        return {
+        """JSON-ready description [m]; :meth:`from_dict` inverts it.
+
+        ``interpolant`` and ``top_contact`` are written only when they are not
+        the defaults (PCHIP, no contact), so
+        the records of PCHIP families (and the sweep folders holding them) are
+        those of earlier versions.
+        """
+        record = {
             "length_m": self.length,
             "depth_m": self.depth,
             "columns_m": list(self.columns),
@@ -217,6 +257,11 @@ class FootpadFamily:
             "n_elements": self.n_elements,
             "top_elements": self.top_elements,
         }
+        if self.interpolant != "pchip":
+            record["interpolant"] = self.interpolant
+        if self.top_contact:
+            record["top_contact"] = True
+        return record
 
     @classmethod
     def from_dict(cls, data):
@@ -230,6 +275,8 @@ class FootpadFamily:
             width=data["width_m"],
             n_elements=data["n_elements"],
             top_elements=data["top_elements"],
+            interpolant=data.get("interpolant", "pchip"),
+            top_contact=bool(data.get("top_contact", False)),
         )
 
     # ----------------------------------------------------------- index <-> shape
@@ -319,6 +366,49 @@ class FootpadFamily:
         return np.array([0.0, *self.columns, self.length])
 
     # -------------------------------------------------------------- geometry
+    def curve_coefficients(self, free_depths):
+        """Cubic coefficients of the bottom curve of each shape, ``(4, B, m - 1)``.
+
+        The layout of :func:`pchip_coefficients` (``c[0]`` [1/m^2] ... ``c[3]``
+        [m] on each knot interval), for the family's interpolant, before any
+        clipping.
+        """
+        free = np.atleast_2d(np.asarray(free_depths, dtype=float))
+        heights = -self.full_control_depths(free)
+        if self.interpolant == "cubic":
+            return not_a_knot_coefficients(self.knots, heights)
+        return pchip_coefficients(self.knots, heights)
+
+    def bottom_heights(self, free_depths, x):
+        """Height ``z`` of the bottom curve at ``x`` [m], ``(B, len(x))``.
+
+        The exact curve (clipped to the top edge for ``"cubic"``), for
+        geometry measures such as :mod:`terradyn.design.shape_classes`.
+        """
+        x = np.asarray(x, dtype=float)
+        coefficients = self.curve_coefficients(free_depths)
+        knots = self.knots
+        interval = _interval_of(knots, x)
+        z = _horner(coefficients[:, :, interval], x - knots[interval])
+        return self._clipped(z)
+
+    def top_crossings(self, free_depths, *, samples=601):
+        """Whether the unclipped bottom curve rises above the top edge, ``(B,)``.
+
+        Sampled at ``samples`` points uniform in x (always False for PCHIP).
+        """
+        x = np.linspace(0.0, self.length, samples)
+        coefficients = self.curve_coefficients(free_depths)
+        interval = _interval_of(self.knots, x)
+        z = _horner(coefficients[:, :, interval], x - self.knots[interval])
+        return np.any(z > 1e-12 * self.depth, axis=1)
+
+    def _clipped(self, z):
+        """The curve cut flush with the top edge (cubic only; PCHIP is never above)."""
+        if self.interpolant == "cubic":
+            return np.minimum(z, 0.0)
+        return z
+
     def bottom_vertices(self, free_depths):
         """Vertices of the bottom curve, ``(B, n_elements + 1, 2)`` [m].
 
@@ -332,8 +422,7 @@ class FootpadFamily:
         """
         free = np.atleast_2d(np.asarray(free_depths, dtype=float))
         knots = self.knots
-        heights = -self.full_control_depths(free)  # (B, m)
-        coefficients = pchip_coefficients(knots, heights)  # (4, B, m - 1)
+        coefficients = self.curve_coefficients(free)  # (4, B, m - 1)
         count = self.n_elements
         dense_x = np.linspace(0.0, self.length, _DENSE_PER_ELEMENT * count + 1)  # (d,)
         dense_interval = _interval_of(knots, dense_x)  # the same for every shape
@@ -343,6 +432,7 @@ class FootpadFamily:
         for i in range(len(knots) - 1):  # over the knot intervals, each a run of samples
             run = slice(bounds[i], bounds[i + 1])
             dense_z[:, run] = _horner(coefficients[:, :, i, None], local[run])
+        dense_z = self._clipped(dense_z)
         steps = dense_z[:, 1:] - dense_z[:, :-1]
         steps *= steps
         steps += np.diff(dense_x) ** 2
@@ -361,7 +451,7 @@ class FootpadFamily:
         interval = _interval_of(knots, x)  # (B, n + 1)
         local = x - knots[interval]  # (B, n + 1)
         flat = interval + (np.arange(len(free)) * (len(knots) - 1))[:, None]
-        z = _horner(coefficients.reshape(4, -1)[:, flat], local)
+        z = self._clipped(_horner(coefficients.reshape(4, -1)[:, flat], local))
         z[:, 0], z[:, -1] = 0.0, 0.0
         return np.stack([x, z], axis=-1)
 
@@ -396,8 +486,11 @@ class FootpadFamily:
             raise ValueError(
                 f"free_depths: expected shape (B, {self.n_free}) [m], got {free.shape}"
             )
-        if not np.all(np.isfinite(free)) or np.any(free <= 0):
-            raise ValueError("free_depths: expected finite positive depths [m]")
+        shallow = np.any(free < 0) if self.top_contact else np.any(free <= 0)
+        if not np.all(np.isfinite(free)) or shallow:
+            raise ValueError(
+                "free_depths: expected finite positive depths [m] (0 allowed with top_contact)"
+            )
         vertices = self.outline_vertices(free)
         following = np.roll(vertices, -1, axis=1)
         delta = following - vertices
@@ -527,6 +620,35 @@ def pchip_coefficients(knots, values):
     return np.stack(
         [curvature / h, (secant - slopes[:, :-1]) / h - curvature, slopes[:, :-1], values[:, :-1]]
     )
+
+
+def not_a_knot_coefficients(knots, values):
+    """Cubic coefficients of the not-a-knot cubic spline of each row of ``values``.
+
+    The interpolating cubic spline whose third derivative is continuous at the
+    second and the last-but-one knot (MATLAB's ``spline`` without end slopes,
+    :class:`scipy.interpolate.CubicSpline` with ``bc_type="not-a-knot"``),
+    in the layout of :func:`pchip_coefficients`.  The spline is linear in the
+    values, and the system depends on the knots only: it is solved once for
+    the whole batch.
+
+    Parameters
+    ----------
+    knots : numpy.ndarray, shape (m,)
+        Increasing x of the knots [m], ``m >= 2``.
+    values : numpy.ndarray, shape (B, m)
+        Curve values at the knots [m].
+
+    Returns
+    -------
+    numpy.ndarray, shape (4, B, m - 1)
+    """
+    from scipy.interpolate import CubicSpline
+
+    knots = np.asarray(knots, dtype=float)
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    spline = CubicSpline(knots, values.T, axis=0, bc_type="not-a-knot")
+    return np.transpose(spline.c, (0, 2, 1))  # (4, m - 1, B) -> (4, B, m - 1)
 
 
 def _interval_of(knots, x):

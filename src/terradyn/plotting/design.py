@@ -330,3 +330,61 @@ def plot_material_comparison(pairs, *, names):
     fig.suptitle("Same shapes, two laws", fontsize=10)
     fig.tight_layout()
     return fig
+
+
+_CLASS_COLOURS = {
+    "thin flat": "#1f77b4",
+    "tub": "#ff7f0e",
+    "wedge": "#d62728",
+    "bowl": "#2ca02c",
+    "wavy": "#9467bd",
+}
+
+
+def plot_winner_blend(panels):
+    """The winning shape's class along a blend of two laws, one panel per angle.
+
+    ``panels`` maps each intrusion angle [deg] to a dict of plain arrays:
+    ``ratio`` (the wall ratio alpha_z(90, 90) / alpha_z(0, 90) along the
+    blend) [-], ``force`` (the winner's normalised Fz) [m^3], ``classes`` (the
+    winner's class at each sample), ``changes`` (ratios where the class
+    changes), ``names`` and ``ratios`` (the two laws and their ratios).
+    """
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.4), squeeze=False)
+    for ax, (gamma_deg, panel) in zip(axes[0], panels.items(), strict=True):
+        ratio, force = np.asarray(panel["ratio"]), np.asarray(panel["force"])
+        kinds = np.asarray(panel["classes"])
+        for kind in dict.fromkeys(kinds.tolist()):
+            chosen = kinds == kind
+            ax.plot(
+                ratio[chosen],
+                force[chosen] * 1e6,
+                ".",
+                ms=3,
+                color=_CLASS_COLOURS.get(kind, "k"),
+                label=f"winner: {kind}",
+            )
+        for change in panel["changes"]:
+            ax.axvline(change, color="k", ls="--", lw=0.8)
+            ax.annotate(
+                f"r = {change:.3f}", (change, ax.get_ylim()[1]), fontsize=7, ha="left", va="top"
+            )
+        for name, value in zip(panel["names"], panel["ratios"], strict=True):
+            ax.axvline(value, color="0.6", lw=0.6)
+            ax.annotate(
+                name,
+                (value, ax.get_ylim()[0]),
+                fontsize=7,
+                rotation=90,
+                ha="right",
+                va="bottom",
+                color="0.4",
+            )
+        ax.set_xlabel("alpha_z(90, 90) / alpha_z(0, 90) of the blended law")
+        ax.set_ylabel("winner's Fz / alpha_z(0, 90) [cm^3]")
+        ax.set_title(f"gamma = {gamma_deg:g} deg", fontsize=9)
+        ax.legend(fontsize=7)
+    fig.suptitle("Winning shape along a blend of two laws", fontsize=10)
+    fig.tight_layout()
+    return fig

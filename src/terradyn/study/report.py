@@ -16,9 +16,17 @@ from pathlib import Path
 import numpy as np
 
 from terradyn.design.ranking import column
-from terradyn.study.findings import classify_shapes, summarize_angle
+from terradyn.study.findings import summarize_angle, table_classes
 
-__all__ = ["Block", "angle_blocks", "render_html", "render_markdown"]
+__all__ = [
+    "Block",
+    "angle_blocks",
+    "findings_block",
+    "render_html",
+    "render_markdown",
+    "robustness_blocks",
+    "sensitivity_blocks",
+]
 
 
 @dataclass(frozen=True)
@@ -42,18 +50,16 @@ def _controls_text(table, row):
     return ", ".join(f"{column(table, n)[row]:g}" for n in names)
 
 
-def angle_blocks(table, *, intrusion_angles, k=3, title_suffix=""):
+def angle_blocks(table, *, intrusion_angles, k=3, title_suffix="", family=None, classes=None):
     """Per-angle tables of the extremes by force and by stress, one per
-    intrusion angle [rad]."""
+    intrusion angle [rad]; ``classes`` (per row) default to
+    :func:`~terradyn.study.findings.table_classes` of ``family``."""
     blocks = []
     shapes = column(table, "shape")
     fz, stress, area = (column(table, n) for n in ("fz_N", "stress_Pa", "area_m2"))
-    names = sorted(
-        (n for n in table.column_names if n.startswith("control_")),
-        key=lambda n: int(n.split("_")[1]),
-    )
-    controls = np.stack([column(table, n) for n in names], axis=1)
-    classes = classify_shapes(controls)
+    if classes is None:
+        classes = table_classes(table, family=family)
+    classes = np.asarray(classes)
     header = [
         "rank",
         "shape",
@@ -64,7 +70,7 @@ def angle_blocks(table, *, intrusion_angles, k=3, title_suffix=""):
         "stress [kPa]",
     ]
     for angle in intrusion_angles:
-        summary = summarize_angle(table, angle, k=k)
+        summary = summarize_angle(table, angle, k=k, classes=classes)
         blocks.append(Block("heading", f"gamma = {summary.gamma_deg:g} deg{title_suffix}", 3))
         rows = []
         for label, chosen in (
@@ -96,6 +102,109 @@ def angle_blocks(table, *, intrusion_angles, k=3, title_suffix=""):
                 f"contact area over all shapes: {summary.force_area_spearman:+.2f}.",
             )
         )
+    return blocks
+
+
+def findings_block(findings, *, robustness=None):
+    """The table of the study's findings with their status.
+
+    Without ``robustness`` the status is that of the main configuration
+    (reproduced, reproduced within ties, contradicted, not checked); with a
+    :class:`~terradyn.study.robustness.RobustnessResult` it is the status over
+    every combination (``depends on ...`` where it holds in some only).
+    """
+    header = ["study", "our table", "status"]
+    statuses = {} if robustness is None else robustness.statuses()
+    rows = []
+    for finding in findings:
+        row = [finding.study, finding.ours, finding.status]
+        if robustness is not None:
+            row.append(statuses.get(finding.key, "not checked"))
+        rows.append(row)
+    if robustness is not None:
+        header = [*header[:2], "status (this table)", "status (robustness)"]
+    return Block("table", (header, rows))
+
+
+def robustness_blocks(robustness):
+    """Heading, text and table of a robustness run (every finding over every
+    combination of interpolant, control levels, law and shadowing)."""
+    combos = robustness.combinations
+    blocks = [Block("heading", "Robustness of the findings", 2)]
+    blocks.append(
+        Block(
+            "text",
+            (
+                f"Each finding evaluated over {len(combos)} combinations: interpolant "
+                f"({', '.join(robustness.factors['interpolant'])}) x control levels "
+                f"({', '.join(robustness.factors['levels'])}) x law "
+                f"({', '.join(robustness.factors['law'])}) x shadowing (on, off). "
+                f"{robustness.tie_rule}. 'holds' counts the combinations where the finding "
+                "holds strictly, 'within ties' those where it holds when ties count, 'of' those "
+                "where it can be checked (the shadowing finding compares shadowing on with off, "
+                f"so it has one evaluation per pair). Run time {robustness.seconds:.1f} s for "
+                f"{robustness.sweeps} sweeps."
+            ),
+        )
+    )
+    header = ["finding", "holds", "within ties", "of", "status", "fails in"]
+    rows = []
+    for key, row in robustness.summary().items():
+        rows.append(
+            [
+                robustness.claims[key],
+                f"{row['holds']}",
+                f"{row['within_ties']}",
+                f"{row['checked']}",
+                row["status"],
+                row["fails_in"],
+            ]
+        )
+    blocks.append(Block("table", (header, rows)))
+    header = ["interpolant", "levels", "law", "shadowing", *robustness.keys]
+    rows = []
+    for combo, verdicts in zip(combos, robustness.verdicts, strict=True):
+        rows.append([*combo, *verdicts])
+    blocks.append(Block("text", "Verdict per combination (yes / tie / no / -):"))
+    blocks.append(Block("table", (header, rows)))
+    return blocks
+
+
+def sensitivity_blocks(sensitivities, *, figure=None):
+    """Text and table of the winner's sensitivity to the law (a blend of two laws)."""
+    blocks = [Block("heading", "Sensitivity of the winner to the law", 2)]
+    if not sensitivities:
+        return blocks
+    first = sensitivities[0]
+    blocks.append(
+        Block(
+            "text",
+            (
+                "Forces are linear in the law's coefficients, so along the blend "
+                f"(1 - t) {first.names[0]} + t {first.names[1]} (both normalised to the same "
+                "alpha_z(0, 90)) every shape's Fz is exactly (1 - t) Fz_a + t Fz_b, and the "
+                "winner at each t is the upper envelope of one line per shape. Each blend is "
+                "labelled by its ratio r = alpha_z(beta = 90, gamma = 90) / alpha_z(0, 90) (r = "
+                f"{first.ratios[0]:.3f} for {first.names[0]}, {first.ratios[1]:.3f} for "
+                f"{first.names[1]}). The table lists where the winning class changes."
+            ),
+        )
+    )
+    header = ["gamma [deg]", "winner at t = 0", "winner at t = 1", "class changes at r", "changes"]
+    rows = []
+    for item in sensitivities:
+        rows.append(
+            [
+                f"{item.gamma_deg:g}",
+                f"shape {item.winners[0]} ({item.classes[0]})",
+                f"shape {item.winners[-1]} ({item.classes[-1]})",
+                ", ".join(f"{r:.3f}" for r in item.class_change_ratios) or "none",
+                "; ".join(item.change_text()) or "none",
+            ]
+        )
+    blocks.append(Block("table", (header, rows)))
+    if figure is not None:
+        blocks.append(Block("figure", ("Winning shape class along the blend of two laws", figure)))
     return blocks
 
 

@@ -28,10 +28,20 @@ import numpy as np
 from terradyn.design.families import FootpadFamily, default_family
 from terradyn.design.optimisation import optimize
 from terradyn.design.ranking import column, pareto_front, rows_at_angle
+from terradyn.design.shape_classes import ClassRule
 from terradyn.design.sweeps import DEFAULT_INTRUSION_ANGLES, SweepSpec, check_folder, sweep
 from terradyn.io.atomic import write_text_atomic
-from terradyn.study.findings import classify_shapes, study_findings
-from terradyn.study.report import Block, angle_blocks, render_html, render_markdown
+from terradyn.study.findings import classify_shapes, study_findings, table_classes
+from terradyn.study.report import (
+    Block,
+    angle_blocks,
+    findings_block,
+    render_html,
+    render_markdown,
+    robustness_blocks,
+    sensitivity_blocks,
+)
+from terradyn.study.ties import TieRule
 
 __all__ = ["StudyResult", "run_study"]
 
@@ -103,6 +113,7 @@ def run_study(
     workers=1,
     scheduler=None,
     run_optimizer=True,
+    robustness=False,
     progress=None,
 ):
     """Run the whole study and write its folder.
@@ -129,8 +140,13 @@ def run_study(
         Dask scheduler for the sweeps.
     run_optimizer : bool
         Run the optimisation past the grid.
+    robustness : bool
+        Also evaluate every finding over interpolant x control levels x law x
+        shadowing (:func:`terradyn.study.robustness.run_robustness`) and the
+        winner along a blend of two laws, with its figure.
     progress : callable, optional
-        ``progress(stage, done, total)``; stages are "sweep", "comparison".
+        ``progress(stage, done, total)``; stages are "sweep", "comparison"
+        (and "robustness").
 
     Returns
     -------
@@ -189,12 +205,33 @@ def run_study(
     timings["sweeps_s"] = time.perf_counter() - start
     table, other_table = main.table, other.table
 
+    start = time.perf_counter()
+    classes = table_classes(table, family=family)
+    same_rows = np.array_equal(column(table, "shape"), column(other_table, "shape"))
+    other_classes = classes if same_rows else table_classes(other_table, family=family)
     findings = study_findings(
         table,
         shadowless=shadowless.table,
         comparison=other_table,
         comparison_name=other_material.name,
+        classes=classes,
     )
+    timings["findings_s"] = time.perf_counter() - start
+    robust = None
+    if robustness:
+        from terradyn.study.robustness import run_robustness
+
+        robust = run_robustness(
+            main_material,
+            family=family,
+            comparison=other_material,
+            intrusion_angles=gammas,
+            max_depth=max_depth,
+            n_depths=n_depths,
+            workers=workers,
+            progress=stage("robustness"),
+        )
+        timings["robustness_s"] = robust.seconds
 
     best = None
     if run_optimizer:  # largest Fz at each angle, contact area at most the grid's median
@@ -219,7 +256,7 @@ def run_study(
     figure_dir = directory / "figures"
     gammas_list = [float(g) for g in np.round(np.degrees(gammas), 9)]
     samples = _sample_shapes(table, family)
-    sample_classes = classify_shapes(family.control_depths(samples))
+    sample_classes = classify_shapes(family, family.control_depths(samples))
     labels = [f"shape {i} ({c})" for i, c in zip(samples, sample_classes, strict=True)]
     curve_gamma = np.radians(CURVE_GAMMA_DEG)
     curves = {}
@@ -275,6 +312,16 @@ def run_study(
             pairs, names=(main_material.name, other_material.name)
         ),
     )
+    if robust is not None and robust.blends:
+        save(
+            "winner_blend",
+            figures_module.plot_winner_blend(
+                {
+                    b.gamma_deg: _blend_panel(b, robust.blend_forces[b.gamma_deg])
+                    for b in robust.blends
+                }
+            ),
+        )
     timings["figures_s"] = time.perf_counter() - start
 
     blocks = _blocks(
@@ -291,6 +338,9 @@ def run_study(
         other_result=other,
         timings=timings,
         clock=clock,
+        classes=classes,
+        other_classes=other_classes,
+        robustness=robust,
     )
     summary_path = write_text_atomic(
         directory / "summary.md", render_markdown(blocks, base=directory)
@@ -312,6 +362,27 @@ def run_study(
     )
 
 
+def _blend_panel(blend, forces, samples=201):
+    """Plain arrays of one blend for the figure (plotting knows no result types)."""
+    t = np.linspace(0.0, 1.0, samples)
+    piece = np.searchsorted(blend.starts, t, side="right") - 1
+    return {
+        "ratio": blend.ratio_at(t),
+        "force": _envelope(blend, forces, t, piece),
+        "classes": [blend.classes[p] for p in piece],
+        "changes": blend.class_change_ratios,
+        "names": blend.names,
+        "ratios": blend.ratios,
+    }
+
+
+def _envelope(blend, forces, t, piece):
+    """The winner's normalised Fz at each ``t`` (``forces``: fz_a, fz_b, shapes)."""
+    fz_a, fz_b, shapes = forces
+    rows = np.searchsorted(shapes, np.asarray(blend.winners)[piece])
+    return (1 - t) * fz_a[rows] + t * fz_b[rows]
+
+
 def _blocks(
     *,
     spec,
@@ -327,6 +398,9 @@ def _blocks(
     other_result,
     timings,
     clock,
+    classes=None,
+    other_classes=None,
+    robustness=None,
 ):
     family = spec.family
     blocks = [Block("heading", "terradyn footpad design study", 1)]
@@ -380,9 +454,8 @@ def _blocks(
                 f"Sweep chunks: {main_result.chunks_total} ({main_result.chunks_skipped} reused "
                 "from an "
                 f"earlier run); comparison {other_result.chunks_total} "
-                f"({other_result.chunks_skipped} reused). Shape classes: flat (all control depths "
-                f"equal), wedge (a single valley with one deepest column), bowl (a single valley "
-                f"whose deepest level spans several columns), wavy (anything else)."
+                f"({other_result.chunks_skipped} reused). Shape classes from the geometry of each "
+                f"bottom curve ({ClassRule().describe()}). Ties: {TieRule().describe()}."
             ),
         )
     )
@@ -397,24 +470,19 @@ def _blocks(
                 "not an independent confirmation.",
             )
         )
-    verdict = {True: "agrees", False: "differs", None: "not checked"}
-    blocks.append(
-        Block(
-            "table",
-            (
-                ["study", "our table", "verdict"],
-                [[f.study, f.ours, verdict[f.agrees]] for f in findings],
-            ),
-        )
-    )
+    blocks.append(findings_block(findings, robustness=robustness))
+    if robustness is not None:
+        blocks += robustness_blocks(robustness)
+        blocks += sensitivity_blocks(robustness.blends, figure=paths.get("winner_blend"))
     blocks.append(Block("heading", f"Extremes per angle ({spec.material.name})", 2))
-    blocks += angle_blocks(table, intrusion_angles=spec.intrusion_angles, k=k)
+    blocks += angle_blocks(table, intrusion_angles=spec.intrusion_angles, k=k, classes=classes)
     blocks.append(Block("heading", f"Extremes per angle ({other_spec.material.name})", 2))
     blocks += angle_blocks(
         other_table,
         intrusion_angles=spec.intrusion_angles,
         k=1,
         title_suffix=f" ({other_spec.material.name})",
+        classes=other_classes,
     )
     from scipy.stats import spearmanr
 
@@ -483,8 +551,11 @@ def _blocks(
         "stress_vs_area": "Stress against contact area",
         "gallery": "Best and worst shapes by force and by stress",
         "materials": "Fz of every shape under the two laws",
+        "winner_blend": "Winning shape class along the blend of two laws",
     }
     for name, path in paths.items():
+        if name == "winner_blend":  # shown with the sensitivity table
+            continue
         blocks.append(Block("figure", (captions.get(name, name), path)))
     blocks.append(Block("heading", "Run time", 2))
     elapsed = time.perf_counter() - clock

@@ -48,6 +48,12 @@ def register(subparsers):
         help="extremes shown at each end (default 3)",
     )
     parser.add_argument("--no-optimize", action="store_true", help="skip the optimisation")
+    parser.add_argument(
+        "--robustness",
+        action="store_true",
+        help="also check every finding over interpolant x control levels x law x shadowing "
+        "(24 combinations) and the winner along a blend of two laws (about 30 s more)",
+    )
     parser.add_argument("--no-progress", action="store_true", help="no progress bars")
     parser.set_defaults(handler=run)
 
@@ -73,11 +79,11 @@ def run(args):
         workers=args.workers,
         scheduler=args.scheduler,
         run_optimizer=not args.no_optimize,
+        robustness=args.robustness,
         progress=progress,
     )
     print(f"wrote {result.table_path}, {result.summary_path}, {result.html_path}")
     print(f"figures: {', '.join(str(p) for p in result.figures.values())}")
     for finding in result.findings:
-        verdict = {True: "agrees", False: "differs", None: "not checked"}[finding.agrees]
-        print(f"[{verdict}] {finding.study} -- {finding.ours}")
+        print(f"[{finding.status}] {finding.study} -- {finding.ours}")
     print(f"total {result.timings['total_s']:.1f} s")
