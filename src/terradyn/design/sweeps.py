@@ -34,6 +34,9 @@ from __future__ import annotations
 import warnings
 from pathlib import Path
 
+import numpy as np
+
+from terradyn import validity
 from terradyn.design.sweep_metrics import ChunkJob, chunk_columns, sweep_chunk
 from terradyn.design.sweep_spec import DEFAULT_INTRUSION_ANGLES, SweepResult, SweepSpec
 from terradyn.execution import run_tasks
@@ -155,6 +158,9 @@ def sweep(
         chunk_size = _check_count(chunk_size, "chunk_size", 1)
     if scheduler is not None and workers > 1:
         raise ValueError("workers, scheduler: give either local workers or a Dask scheduler")
+    validity.check(
+        spec.material, intrusion_angle=np.asarray(spec.intrusion_angles), depth=spec.max_depth
+    )
     if output is None:
         return _sweep_in_memory(spec, chunk_size, workers, scheduler, progress)
     directory = Path(output)
