@@ -44,6 +44,10 @@ def main():
     parser.add_argument("--runs", type=int, default=15, help="runs per case (default 15)")
     args = parser.parse_args()
     environment = dict(os.environ)
+    # as a user's installation runs: with its bytecode cache (some shells of this project's
+    # machines set PYTHONDONTWRITEBYTECODE, which recompiles every module at every start)
+    if environment.pop("PYTHONDONTWRITEBYTECODE", None):
+        print("(PYTHONDONTWRITEBYTECODE was set; measured without it, as installs run)")
     environment["PYTHONPATH"] = os.pathsep.join(
         [str(SOURCE), *filter(None, [environment.get("PYTHONPATH")])]
     )
