@@ -169,8 +169,6 @@ def run_study(
     -------
     StudyResult
     """
-    from terradyn.plotting import design as figures_module
-
     clock = time.perf_counter()
     timings = {}
     family = default_family() if family is None else family
@@ -201,27 +199,10 @@ def run_study(
         return lambda done, total: progress(name, done, total)
 
     start = time.perf_counter()
-    main = sweep(
-        spec, output=directory, workers=workers, scheduler=scheduler, progress=stage("sweep")
-    )
-    other = sweep(
-        other_spec,
-        output=comparison_dir,
-        workers=workers,
-        scheduler=scheduler,
-        progress=stage("comparison"),
-    )
-    extreme_gammas = np.unique([gammas.min(), gammas.max()])
-    shadowless = sweep(
-        SweepSpec(
-            family,
-            main_material,
-            intrusion_angles=extreme_gammas,
-            max_depth=max_depth,
-            n_depths=n_depths,
-            shadowing=False,
-        )
-    )
+    main, other, shadowless = _run_sweeps(
+        spec, other_spec, directory, comparison_dir, workers=workers, scheduler=scheduler,
+        stage=stage,
+    )  # fmt: skip
     timings["sweeps_s"] = time.perf_counter() - start
     table, other_table = main.table, other.table
 
@@ -254,96 +235,17 @@ def run_study(
         timings["robustness_s"] = robust.seconds
 
     best = None
-    if run_optimizer:  # largest Fz at each angle, contact area at most the grid's median
+    if run_optimizer:
         start = time.perf_counter()
-        budget = float(np.median(column(table, "area_m2")))
-        best = {}
-        for gamma, gamma_deg in zip(gammas, spec.intrusion_angles_deg, strict=True):
-            best[gamma_deg] = optimize(
-                family,
-                main_material,
-                intrusion_angles=(float(gamma),),
-                metric="force",
-                area_budget=budget,
-                max_depth=max_depth,
-                n_depths=n_depths,
-                seed=0,
-                max_iterations=60,
-            )
+        best = _optimise(spec, table)
         timings["optimize_s"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    figure_dir = directory / "figures"
     gammas_list = [float(g) for g in np.round(np.degrees(gammas), 9)]
-    samples = _sample_shapes(table, family)
-    sample_classes = classify_shapes(family, family.control_depths(samples))
-    labels = [f"shape {i} ({c})" for i, c in zip(samples, sample_classes, strict=True)]
-    curve_gamma = np.radians(CURVE_GAMMA_DEG)
-    curves = {}
-    from terradyn.geometry.elements import Elements
-    from terradyn.translation import force_vs_depth
-
-    depths = spec.depths
-    for index, label in zip(samples, labels, strict=True):
-        batch = family.elements([index])
-        body = Elements(
-            batch.centres[0],
-            batch.normals[0],
-            batch.areas[0],
-            corners=batch.corners[0],
-            width=batch.width,
-        )
-        history = force_vs_depth(body, main_material, intrusion_angle=curve_gamma, depths=depths)
-        curves[label] = (depths, history.force[:, 0], history.force[:, 1])
-    paths = {}
-    # the figures take plain arrays: plotting sits below the study and knows no table
-    columns = {name: column(table, name) for name in ("shape", "area_m2", "fz_N", "stress_Pa")}
-    rows = {gamma_deg: _rows(table, gamma_deg) for gamma_deg in gammas_list}
-    fronts = {
-        gamma_deg: pareto_front(table, intrusion_angle=np.radians(gamma_deg), force="fz_N")
-        for gamma_deg in gammas_list
-    }
-    other_fz = column(other_table, "fz_N")
-    pairs = {
-        gamma_deg: (columns["fz_N"][rows[gamma_deg]], other_fz[_rows(other_table, gamma_deg)])
-        for gamma_deg in gammas_list
-    }
-    with output_folder(figure_dir, command="study") as temporary:
-
-        def save(name, figure):
-            figures_module.save_figure(figure, temporary / f"{name}.png")
-            paths[name] = figure_dir / f"{name}.png"
-
-        save("sample_shapes", figures_module.plot_shapes(family, samples, labels=labels))
-        save(
-            "intrusion",
-            figures_module.plot_intrusion(
-                family, samples[-1], intrusion_angle=curve_gamma, max_depth=max_depth
-            ),
-        )
-        save("force_depth", figures_module.plot_force_depth(curves, intrusion_angle=curve_gamma))
-        save(
-            "force_vs_area",
-            figures_module.plot_force_vs_area(columns, family, rows=rows, fronts=fronts, k=k),
-        )
-        save("stress_vs_area", figures_module.plot_stress_vs_area(columns, rows=rows, k=k))
-        save("gallery", figures_module.plot_gallery(columns, family, rows=rows, k=k))
-        save(
-            "materials",
-            figures_module.plot_material_comparison(
-                pairs, names=(main_material.name, other_material.name)
-            ),
-        )
-        if robust is not None and robust.blends:
-            save(
-                "winner_blend",
-                figures_module.plot_winner_blend(
-                    {
-                        b.gamma_deg: _blend_panel(b, robust.blend_forces[b.gamma_deg])
-                        for b in robust.blends
-                    }
-                ),
-            )
+    paths = _write_figures(
+        directory / "figures", spec, table, other_table, other_material, k=k,
+        gammas_list=gammas_list, robust=robust,
+    )  # fmt: skip
     timings["figures_s"] = time.perf_counter() - start
 
     blocks = _blocks(
@@ -384,6 +286,138 @@ def run_study(
         best,
         timings,
     )
+
+
+def _run_sweeps(spec, other_spec, directory, comparison_dir, *, workers, scheduler, stage):
+    """The study's three sweeps: the main law and the comparison law into their
+    folders, and the main law without shadowing at the extreme angles (in memory)."""
+    main = sweep(
+        spec, output=directory, workers=workers, scheduler=scheduler, progress=stage("sweep")
+    )
+    other = sweep(
+        other_spec,
+        output=comparison_dir,
+        workers=workers,
+        scheduler=scheduler,
+        progress=stage("comparison"),
+    )
+    gammas = np.asarray(spec.intrusion_angles, dtype=float)
+    shadowless = sweep(
+        SweepSpec(
+            spec.family,
+            spec.material,
+            intrusion_angles=np.unique([gammas.min(), gammas.max()]),
+            max_depth=spec.max_depth,
+            n_depths=spec.n_depths,
+            shadowing=False,
+        )
+    )
+    return main, other, shadowless
+
+
+def _optimise(spec, table):
+    """The optimisation past the grid: the largest Fz at each angle with a contact
+    area at most the grid's median; ``{gamma_deg: OptimizationResult}``."""
+    budget = float(np.median(column(table, "area_m2")))
+    best = {}
+    for gamma, gamma_deg in zip(spec.intrusion_angles, spec.intrusion_angles_deg, strict=True):
+        best[gamma_deg] = optimize(
+            spec.family,
+            spec.material,
+            intrusion_angles=(float(gamma),),
+            metric="force",
+            area_budget=budget,
+            max_depth=spec.max_depth,
+            n_depths=spec.n_depths,
+            seed=0,
+            max_iterations=60,
+        )
+    return best
+
+
+def _force_curves(spec, samples, labels, intrusion_angle):
+    """Force-depth curves of the sample shapes: ``{label: (depths, fx, fz)}``."""
+    from terradyn.geometry.elements import Elements
+    from terradyn.translation import force_vs_depth
+
+    curves = {}
+    depths = spec.depths
+    for index, label in zip(samples, labels, strict=True):
+        batch = spec.family.elements([index])
+        body = Elements(
+            batch.centres[0],
+            batch.normals[0],
+            batch.areas[0],
+            corners=batch.corners[0],
+            width=batch.width,
+        )
+        history = force_vs_depth(body, spec.material, intrusion_angle=intrusion_angle,
+                                 depths=depths)  # fmt: skip
+        curves[label] = (depths, history.force[:, 0], history.force[:, 1])
+    return curves
+
+
+def _write_figures(figure_dir, spec, table, other_table, other_material, *, k, gammas_list,
+                   robust):  # fmt: skip
+    """Write the study's figures into ``figure_dir``; ``{name: path}``.  The figures
+    take plain arrays: plotting sits below the study and knows no table."""
+    from terradyn.plotting import design as figures_module
+
+    family, main_material = spec.family, spec.material
+    samples = _sample_shapes(table, family)
+    sample_classes = classify_shapes(family, family.control_depths(samples))
+    labels = [f"shape {i} ({c})" for i, c in zip(samples, sample_classes, strict=True)]
+    curve_gamma = np.radians(CURVE_GAMMA_DEG)
+    curves = _force_curves(spec, samples, labels, curve_gamma)
+    columns = {name: column(table, name) for name in ("shape", "area_m2", "fz_N", "stress_Pa")}
+    rows = {gamma_deg: _rows(table, gamma_deg) for gamma_deg in gammas_list}
+    fronts = {
+        gamma_deg: pareto_front(table, intrusion_angle=np.radians(gamma_deg), force="fz_N")
+        for gamma_deg in gammas_list
+    }
+    other_fz = column(other_table, "fz_N")
+    pairs = {
+        gamma_deg: (columns["fz_N"][rows[gamma_deg]], other_fz[_rows(other_table, gamma_deg)])
+        for gamma_deg in gammas_list
+    }
+    paths = {}
+    with output_folder(figure_dir, command="study") as temporary:
+
+        def save(name, figure):
+            figures_module.save_figure(figure, temporary / f"{name}.png")
+            paths[name] = figure_dir / f"{name}.png"
+
+        save("sample_shapes", figures_module.plot_shapes(family, samples, labels=labels))
+        save(
+            "intrusion",
+            figures_module.plot_intrusion(
+                family, samples[-1], intrusion_angle=curve_gamma, max_depth=spec.max_depth
+            ),
+        )
+        save("force_depth", figures_module.plot_force_depth(curves, intrusion_angle=curve_gamma))
+        save(
+            "force_vs_area",
+            figures_module.plot_force_vs_area(columns, family, rows=rows, fronts=fronts, k=k),
+        )
+        save("stress_vs_area", figures_module.plot_stress_vs_area(columns, rows=rows, k=k))
+        save("gallery", figures_module.plot_gallery(columns, family, rows=rows, k=k))
+        save(
+            "materials",
+            figures_module.plot_material_comparison(
+                pairs, names=(main_material.name, other_material.name)
+            ),
+        )
+        if robust is not None and robust.blends:
+            save(
+                "winner_blend",
+                figures_module.plot_winner_blend(
+                    {
+                        b.gamma_deg: _blend_panel(b, robust.blend_forces[b.gamma_deg])
+                        for b in robust.blends
+                    }
+                ),
+            )
+    return paths
 
 
 def _blend_panel(blend, forces, samples=201):
