@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 TOLERANCE = 1e-9  # the documented parallel / vertical tolerance of terradyn.conventions
 
 
@@ -109,8 +111,13 @@ def loop_forces(
     closed,
     shadowing,
     moment_origin=(0.0, 0.0),
+    surface=None,
 ):
     """Force (Fx, Fz) [N] and moment [N m] by a loop over elements.
+
+    With ``surface`` (the height of the free surface in the frame of the
+    segments [m]), each segment carries its submerged part
+    (:func:`submerged_part_reference`); without it, the centre rule.
 
     Parameters
     ----------
@@ -126,6 +133,8 @@ def loop_forces(
     for i, ((p, q), velocity, depth) in enumerate(zip(segments, velocities, depths, strict=True)):
         dx, dz = q[0] - p[0], q[1] - p[1]
         length = math.hypot(dx, dz)
+        if surface is not None:
+            depth = submerged_part_reference((p, q), depth, surface)[0]
         if length == 0 or depth <= 0:
             continue
         normal = (dz / length, -dx / length)
@@ -153,3 +162,62 @@ def loop_forces(
         rx, rz = centre[0] - moment_origin[0], centre[1] - moment_origin[1]
         moment += rx * force_z - rz * force_x
     return (fx, fz), moment
+
+
+def _polygon_area_and_depth(points, surface):
+    """Area and integral of the depth ``surface - z`` over a planar polygon
+    (fan of triangles from the first point; the depth is linear, so each
+    triangle's integral is its area times its centroid's depth)."""
+    area = integral = 0.0
+    p0 = points[0]
+    for index in range(1, len(points) - 1):
+        p1, p2 = points[index], points[index + 1]
+        u = [p1[i] - p0[i] for i in range(3)]
+        v = [p2[i] - p0[i] for i in range(3)]
+        cross = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+        part = 0.5 * math.sqrt(sum(c * c for c in cross))
+        area += part
+        integral += part * (surface - (p0[2] + p1[2] + p2[2]) / 3.0)
+    return area, integral
+
+
+def submerged_part_reference(corners, centre_depth, surface):
+    """Effective depth [m] and submerged fraction [-] of a flat element by
+    geometry, independent of terradyn.clipping: the element's polygon (a 2D
+    segment's two ends, a 3D face's corners) is clipped at the plane
+    ``z = surface`` (Sutherland-Hodgman), and the integral of the depth over
+    the wet polygon is divided by the whole polygon's area.  Wholly under:
+    the centre's depth and 1 (the centre rule); wholly above: 0, 0.
+    """
+    points = [tuple(float(x) for x in c) for c in corners]
+    if len(points[0]) == 2:  # a segment: lift it into 3D, one unit wide along y
+        points = [(x, 0.0, z) for x, z in points] + [(x, 1.0, z) for x, z in points[::-1]]
+    depths = [surface - p[2] for p in points]
+    if min(depths) > 0:
+        return centre_depth, 1.0
+    if max(depths) <= 0:
+        return 0.0, 0.0
+    wet = []
+    for i, p in enumerate(points):
+        q = points[(i + 1) % len(points)]
+        dp, dq = surface - p[2], surface - q[2]
+        if dp > 0:
+            wet.append(p)
+        if (dp > 0) != (dq > 0):
+            t = dp / (dp - dq)
+            wet.append(tuple(p[j] + t * (q[j] - p[j]) for j in range(3)))
+    total, _ = _polygon_area_and_depth(points, surface)
+    if len(wet) < 3:
+        return 0.0, 0.0
+    area, integral = _polygon_area_and_depth(wet, surface)
+    return integral / total, area / total
+
+
+def reference_depths(centre_depths, corners, surface):
+    """:func:`submerged_part_reference` of every element: effective depths and
+    fractions, arrays (n,), from centre depths (n,) and placed corners (n, p, d)."""
+    pairs = [
+        submerged_part_reference(c, float(d), surface)
+        for c, d in zip(corners, centre_depths, strict=True)
+    ]
+    return tuple(np.array(values) for values in zip(*pairs, strict=True))

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 import terradyn as td
+from _core_reference import submerged_part_reference
 from terradyn.geometry import Elements, concatenate, cone, disk, extrude, solid_box, sphere
 from terradyn.kinematics import Motion, translation
 from terradyn.laws import ProjectedLaw, RFT3DLaw
@@ -125,16 +126,21 @@ def test_mirror_motion_gives_mirror_force():
 
 
 def _loop_force(body, motion, coefficients_law):
-    """Plain per-element loop through the local (r, theta, z) angles of 3D-RFT."""
+    """Plain per-element loop through the local (r, theta, z) angles of 3D-RFT; each
+    face carries its submerged part (geometric clipping of its corners,
+    tests/_core_reference.py)."""
     forces = []
     for step in range(motion.steps):
         matrix = motion.orientations[step]
         total = np.zeros(3)
-        for centre, normal, area in zip(body.centres, body.normals, body.areas, strict=True):
+        for centre, normal, area, corners in zip(body.centres, body.normals, body.areas,
+                                                 body.corners, strict=True):  # fmt: skip
             offset = matrix @ centre
             n = matrix @ normal
             v = motion.velocities[step] + np.cross(motion.angular_velocities[step], offset)
             depth = -(offset + motion.positions[step])[2]
+            placed = corners @ matrix.T + motion.positions[step]
+            depth = submerged_part_reference(placed, depth, 0.0)[0]
             speed = np.linalg.norm(v)
             if depth <= 0 or n @ v <= 1e-9 * speed:
                 continue
@@ -252,7 +258,8 @@ def test_friendly_layer_errors():
 def test_permuting_elements_changes_nothing_and_stresses_sum_to_the_force():
     body = cone(radius=0.03, height=0.05, n_around=16, n_height=4)
     order = np.random.default_rng(5).permutation(body.count)
-    shuffled = Elements(body.centres[order], body.normals[order], body.areas[order])
+    shuffled = Elements(body.centres[order], body.normals[order], body.areas[order],
+                        corners=body.corners[order])  # fmt: skip
     orientation = Rotation.from_euler("y", 0.3)
     motion = Motion([[0.0, 0.0, -0.03]], orientation, [0.004, 0.001, -0.01], [0.0, 0.1, 0.0])
     law = ProjectedLaw(GENERIC)

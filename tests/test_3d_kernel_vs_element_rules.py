@@ -14,6 +14,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import terradyn as td
+from _core_reference import reference_depths
 from terradyn.forces import element_stresses, resultants
 from terradyn.kinematics import Motion, point_velocities
 from terradyn.laws import RFT3DLaw
@@ -73,13 +74,18 @@ def test_kernel_equals_the_element_function_step_by_step(body, inertia, material
             motion.velocities[step], motion.angular_velocities[step], offsets
         )
         centres = offsets + motion.positions[step]
+        # each face carries its submerged part (geometric clipping, tests/_core_reference.py)
+        depths, fractions = reference_depths(
+            -centres[:, 2], body.corners @ matrix.T + motion.positions[step], 0.0
+        )
         stresses, _ = element_stresses(
             normals,
             velocities,
-            -centres[:, 2],
+            depths,
             material,
             closed=body.closed,
             inertia=inertial,
+            fractions=fractions,
         )
         lever = motion.positions[step] + matrix @ point
         force, moment = resultants(stresses, body.areas, centres, lever)

@@ -242,7 +242,10 @@ COHESIVE2D = dataclasses.replace(LAW2D, cohesive_offset=150.0)
 
 
 def _dense_translation(body, law, direction, depths, *, shadowing, moment_point):
-    """The dense (..., k, n) computation that force_vs_depth used before the binning."""
+    """The dense (..., k, n) computation that force_vs_depth used before the binning,
+    each segment carrying its submerged part (docs/model.md, "Depth of an element"):
+    ends at depths lo <= hi crossing the surface give D_eff = hi^2 / (2 (hi - lo)) and
+    f = hi / (hi - lo); wholly under, the centre's depth and 1."""
     velocities = np.broadcast_to(direction, body.centres.shape)
     per_depth, leading = stress_per_depth(body.normals, velocities, law, closed=body.closed)
     shaded = (
@@ -253,12 +256,19 @@ def _dense_translation(body, law, direction, depths, *, shadowing, moment_point)
     weights = per_depth * (body.areas * ~shaded)[..., None]
     heights = body.centres[..., 1] - body.lowest_height()[..., None]
     immersion = depths[..., :, None] - heights[..., None, :]
-    element_depth = np.where(immersion > 0, immersion + cohesive_depth(law), 0.0)
+    ends = body.corners[..., 1] - body.lowest_height()[..., None, None]  # (..., n, 2)
+    end_depths = depths[..., :, None, None] - ends[..., None, :, :]  # (..., k, n, 2)
+    lo, hi = end_depths.min(axis=-1), end_depths.max(axis=-1)
+    crossing = (lo <= 0) & (hi > 0)
+    span = np.where(crossing, hi - lo, 1.0)
+    fraction = np.where(lo > 0, 1.0, np.where(crossing, hi / span, 0.0))
+    effective = np.where(lo > 0, immersion, np.where(crossing, hi * hi / (2 * span), 0.0))
+    element_depth = effective + cohesive_depth(law) * fraction
     force = element_depth @ weights
     r = body.centres - np.asarray(moment_point, dtype=float)
     lever = r[..., 0] * weights[..., 1] - r[..., 1] * weights[..., 0]
     moment = np.einsum("...kn,...n->...k", element_depth, lever)
-    area = ((immersion > 0).astype(float) @ body.areas[..., None])[..., 0]
+    area = (fraction @ body.areas[..., None])[..., 0]
     return force, moment, area
 
 

@@ -106,6 +106,7 @@ def test_force_vs_depth_equals_loop(shape, law_name):
                     coefficients,
                     closed=closed,
                     shadowing=shadowing,
+                    surface=z_low + depth,  # each segment carries its submerged part
                 )
                 forces.append(f)
                 moments.append(m)
@@ -155,6 +156,7 @@ def test_simulate_with_rotation_equals_loop(shape):
                 closed=closed,
                 shadowing=shadowing,
                 moment_origin=(px, pz),
+                surface=0.004,  # each segment carries its submerged part
             )
             forces.append(f)
             moments.append(m)

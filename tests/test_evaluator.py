@@ -7,6 +7,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 import terradyn as td
+from _core_reference import reference_depths
 from terradyn.evaluator import Evaluator
 from terradyn.forces import element_stresses, resultants
 from terradyn.geometry import Elements, disk, plate, solid_box, sphere
@@ -41,9 +42,16 @@ def _reference_3d(body, material, pose, *, inertia=False, moment_point=None, sur
     inertial = medium_parameters(material, inertia=inertia)[2]
     offsets = body.centres @ matrix.T
     velocities = point_velocities(velocity, omega, offsets)
+    height = as_surface(surface).height
+    fractions = None
+    depths = as_surface(surface).depth(offsets + position)
+    if body.corners is not None:  # each face carries its submerged part (geometric clipping)
+        depths, fractions = reference_depths(
+            height - (offsets + position)[:, 2], body.corners @ matrix.T + position, height
+        )
     stresses, _ = element_stresses(
-        body.normals @ matrix.T, velocities, as_surface(surface).depth(offsets + position),
-        material, closed=body.closed, inertia=inertial,
+        body.normals @ matrix.T, velocities, depths, material, closed=body.closed,
+        inertia=inertial, fractions=fractions,
     )  # fmt: skip
     point = np.zeros(3) if moment_point is None else np.asarray(moment_point, dtype=float)
     force, moment = resultants(stresses, body.areas, offsets, matrix @ point)
@@ -251,7 +259,12 @@ def test_batched_bodies_pose_k_moves_body_k():
         for b in (small, large)
     ]
     areas = [np.concatenate([b.areas, np.zeros(count - b.count)]) for b in (small, large)]
-    batch = Elements(np.stack(padded), np.stack(normals), np.stack(areas))
+    corners = [
+        np.concatenate([b.corners, np.zeros((count - b.count, *b.corners.shape[1:]))])
+        for b in (small, large)
+    ]
+    batch = Elements(np.stack(padded), np.stack(normals), np.stack(areas),
+                     corners=np.stack(corners))  # fmt: skip
     law = RFT3DLaw(1.0e6)
     evaluator = Evaluator(batch, law)
     positions, matrices, velocities, omegas = _poses(2, seed=5, depth=0.02)
@@ -276,6 +289,7 @@ def test_zero_area_padding_changes_nothing_3d(material):
         np.concatenate([body.centres, np.full((extra, 3), -0.5)]),
         np.concatenate([body.normals, np.tile([0.0, 0.0, -1.0], (extra, 1))]),
         np.concatenate([body.areas, np.zeros(extra)]),
+        corners=np.concatenate([body.corners, np.full((extra, 3, 3), -0.5)]),
     )
     pose = (np.array([0.0, 0.0, -0.01]), Rotation.from_rotvec([0.2, 0.1, 0.0]).as_matrix(),
             np.array([0.05, 0.0, -0.1]), np.array([0.0, 1.0, 0.0]))  # fmt: skip

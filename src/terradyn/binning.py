@@ -28,6 +28,26 @@ gives 0), and the cost is ``O(n log k + k)`` per body instead of
 products ``D W - H`` lose at most a few units in the last place of
 ``(|D| + |c|) sum |w|``.
 
+Elements that cross the surface (:mod:`terradyn.clipping`): with the
+heights of the elements' corners, an element carries its submerged part.
+Its weight is then ``w_n (D_eff(D) + c f(D))`` (steps ``a_n f(D)``), where
+``D_eff`` and ``f`` are the effective depth and submerged fraction of its
+corners at depth ``D``: piecewise polynomial in ``D`` (a segment: quadratic
+between the depths at which its ends submerge; a triangle: two cubics split
+at its middle corner), then ``D - h_n`` and 1 once every corner is under.
+That last, linear part is binned as above (from the first depth beyond the
+element's highest corner); the depths inside an element's crossing window
+``(lowest corner, highest corner]`` are evaluated by the closed forms of
+:func:`terradyn.clipping.clip_element` itself, the same function as the
+stepping paths.  The pieces are not binned as power-basis coefficients: a
+near-horizontal face has ``1 / ((d3 - d1)(d2 - d1))`` coefficients that
+cancel catastrophically in a running sum (a face 1e-7 m high at 0.1 m gives
+errors of 1e-6 m of depth), while the closed forms stay exact to rounding.
+The cost is ``O(n log k + k + T)``, ``T`` the number of (element, depth)
+pairs with the depth inside the element's window: about ``k`` per body in
+2D (windows tile the body's height) and ``k`` times the elements per
+height band in 3D.
+
 Memory is bounded by the inputs and the ``(B, k, columns)`` result: the
 compiled kernel (:func:`_binned_sums`) works one body at a time in a
 ``(k + 1, 2 c + s)`` table of bins that it reuses, and no ``bodies x depths
@@ -40,13 +60,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from terradyn.clipping import clip_element
 from terradyn.jit import compiled
 
 __all__ = ["Submersion", "binned_sums"]
 
 
 @compiled
-def _binned_sums(first, heights, linear, steps, depths, offset, out_linear, out_steps):
+def _binned_sums(
+    first, heights, linear, steps, depths, offset, out_linear, out_steps, start, corners, shares,
+    count,
+):  # fmt: skip
     """The binning pass of :meth:`Submersion.sums` (compiled).
 
     Parameters
@@ -66,6 +90,15 @@ def _binned_sums(first, heights, linear, steps, depths, offset, out_linear, out_
         Extra depth of every submerged element [m].
     out_linear : numpy.ndarray, shape (B, k, c)
     out_steps : numpy.ndarray, shape (B, k, s)
+    start : numpy.ndarray of int64, shape (B, n) or (0, 0)
+        Index of the first sorted depth beyond each element's lowest corner;
+        empty: no corners (the centre rule).
+    corners : numpy.ndarray, shape (B, n, p)
+        Corner heights [m] (with ``start``).
+    shares : numpy.ndarray, shape (B, n)
+        Quad shares (:func:`terradyn.clipping.quad_shares`).
+    count : int
+        Corners per element for :func:`~terradyn.clipping.clip_element`.
     """
     k = depths.shape[0]
     c = linear.shape[2]
@@ -95,6 +128,26 @@ def _binned_sums(first, heights, linear, steps, depths, offset, out_linear, out_
                 out_linear[b, j, q] = depth * totals[q] - totals[c + q]
             for q in range(s):
                 out_steps[b, j, q] = totals[2 * c + q]
+        if start.shape[0] == 0:
+            continue
+        p = corners.shape[2]
+        for i in range(first.shape[1]):  # the crossing windows, by the closed forms
+            h = heights[b, i]
+            h0 = corners[b, i, 0]
+            h1 = corners[b, i, 1] if p > 1 else h0
+            h2 = corners[b, i, 2] if p > 2 else h0
+            h3 = corners[b, i, 3] if p > 3 else h0
+            share = shares[b, i]
+            for j in range(start[b, i], min(first[b, i], k)):
+                depth = depths[j]
+                effective, fraction = clip_element(
+                    count, share, depth - h, depth - h0, depth - h1, depth - h2, depth - h3
+                )
+                weight = effective + offset * fraction
+                for q in range(c):
+                    out_linear[b, j, q] += linear[b, i, q] * weight
+                for q in range(s):
+                    out_steps[b, j, q] += steps[b, i, q] * fraction
 
 
 class Submersion:
@@ -111,6 +164,13 @@ class Submersion:
     depths : numpy.ndarray, shape (k,)
         Depths of the lowest point below the free surface [m], in any order
         (ties allowed).
+    corner_heights : numpy.ndarray, shape (..., n, p), optional
+        Heights of the elements' corners above the lowest point [m]
+        (segments ``p = 2``, triangles 3, quads 4): each element then carries
+        its submerged part (module notes); None, or another ``p``: the
+        centre rule.
+    shares : numpy.ndarray, shape (..., n), optional
+        Quad shares (:func:`terradyn.clipping.quad_shares`), for ``p = 4``.
 
     Examples
     --------
@@ -119,7 +179,7 @@ class Submersion:
     [[[0.01], [0.05]]]
     """
 
-    def __init__(self, heights, depths):
+    def __init__(self, heights, depths, *, corner_heights=None, shares=None):
         self.heights = np.asarray(heights, dtype=float)
         depths = np.asarray(depths, dtype=float).reshape(-1)
         self.batch_shape = self.heights.shape[:-1]
@@ -132,9 +192,28 @@ class Submersion:
         else:
             self._order = np.argsort(depths, kind="stable")
             self._sorted = np.ascontiguousarray(depths[self._order])
-        # (B, n) in 0..k: the first sorted depth at which each element is under
-        first = np.searchsorted(self._sorted, self._heights, side="right")
-        self._first = np.ascontiguousarray(first, dtype=np.int64)
+        batch = self._heights.shape[0]
+        p = 0 if corner_heights is None else np.shape(corner_heights)[-1]
+        if p in (2, 3, 4):
+            corners = np.asarray(corner_heights, dtype=float).reshape(batch, self.count, p)
+            self._corners = np.ascontiguousarray(corners)
+            self._shares = np.ascontiguousarray(
+                np.broadcast_to(0.5 if shares is None else np.asarray(shares, dtype=float),
+                                self.heights.shape).reshape(batch, self.count)
+            )  # fmt: skip
+            self._count = p
+            top, bottom = corners.max(axis=-1), corners.min(axis=-1)
+            start = np.searchsorted(self._sorted, bottom.reshape(-1), side="right")
+            self._start = np.ascontiguousarray(start.reshape(batch, self.count), dtype=np.int64)
+        else:  # the centre rule: every element is under from its centre on
+            top = self._heights
+            self._corners = np.zeros((batch, self.count, 1))
+            self._shares = np.zeros((batch, self.count))
+            self._count = 0
+            self._start = np.zeros((0, 0), dtype=np.int64)
+        # (B, n) in 0..k: the first sorted depth at which each element is wholly under
+        first = np.searchsorted(self._sorted, top.reshape(-1), side="right")
+        self._first = np.ascontiguousarray(first.reshape(batch, self.count), dtype=np.int64)
 
     @property
     def depth_count(self):
@@ -160,11 +239,13 @@ class Submersion:
         Parameters
         ----------
         linear : numpy.ndarray, shape (..., n, c), optional
-            Weights ``w`` of ``sum_n w_n (D - h_n + offset) [D > h_n]``
+            Weights ``w`` of ``sum_n w_n (D - h_n + offset) [D > h_n]`` (with
+            corners: ``sum_n w_n (D_eff + offset f)``, module notes)
             (forces: stress per depth times area [N/m]; moments: lever arm
             cross that [N]).
         steps : numpy.ndarray, shape (..., n, s), optional
-            Weights ``a`` of ``sum_n a_n [D > h_n]`` (areas [m^2],
+            Weights ``a`` of ``sum_n a_n [D > h_n]`` (with corners
+            ``sum_n a_n f``; areas [m^2],
             depth-independent forces [N]).
         offset : float
             Extra depth of every submerged element [m] (a cohesive depth);
@@ -183,7 +264,7 @@ class Submersion:
         out_steps = np.empty((batch, k, steps.shape[2]))
         _binned_sums(
             self._first, self._heights, linear, steps, self._sorted, float(offset),
-            out_linear, out_steps,
+            out_linear, out_steps, self._start, self._corners, self._shares, self._count,
         )  # fmt: skip
         results = []
         for out in (out_linear, out_steps):
@@ -205,7 +286,9 @@ class Submersion:
         return self.sums(steps=np.asarray(areas, dtype=float)[..., None])[1][..., 0]
 
 
-def binned_sums(heights, depths, linear=None, steps=None, *, offset=0.0):
+def binned_sums(
+    heights, depths, linear=None, steps=None, *, offset=0.0, corner_heights=None, shares=None
+):
     """:meth:`Submersion.sums` in one call (see the module notes).
 
     Parameters
@@ -218,6 +301,8 @@ def binned_sums(heights, depths, linear=None, steps=None, *, offset=0.0):
     steps : numpy.ndarray, shape (..., n, s), optional
     offset : float
         Extra depth of every submerged element [m].
+    corner_heights, shares : numpy.ndarray, optional
+        As for :class:`Submersion`.
 
     Returns
     -------
@@ -230,4 +315,5 @@ def binned_sums(heights, depths, linear=None, steps=None, *, offset=0.0):
     >>> lin[:, 0].round(6).tolist(), area[:, 0].tolist()
     ([0.01, 0.04], [2.0, 5.0])
     """
-    return Submersion(heights, depths).sums(linear, steps, offset=offset)
+    submersion = Submersion(heights, depths, corner_heights=corner_heights, shares=shares)
+    return submersion.sums(linear, steps, offset=offset)

@@ -19,9 +19,12 @@ Physics: the rules of the core, to rounding.
   when asked, the stresses).  A face of a
   closed body leads when ``n . v > PARALLEL_TOLERANCE |v|``, an open shell
   meets the medium with the side facing its motion, depth is ``surface_height
-  - z`` of the centroid (the depth of :class:`terradyn.surface.FlatSurface`)
-  and only submerged faces carry stress, a cohesive
-  offset acts as the extra depth ``cohesion / vertical_scale``, and with
+  - z`` (the depth of :class:`terradyn.surface.FlatSurface`), each face
+  carries its submerged part (:mod:`terradyn.clipping`: the closed forms
+  on the depths of its corners, evaluated only for faces whose centre is
+  within their corners' reach of the surface; the centroid's depth for a
+  face wholly under), a cohesive offset acts as the extra depth
+  ``cohesion / vertical_scale`` on the submerged part, and with
   ``inertia=True`` the dynamic-RFT term ``-lambda rho (n . v)^2 n`` is added
   (parameters from :func:`terradyn.medium.medium_parameters`).  The law
   itself is :func:`terradyn.laws.rft3d.rft3d_stress`, called per element.
@@ -54,6 +57,7 @@ import math
 
 import numpy as np
 
+from terradyn.clipping import clip_element, corner_reach, quad_shares
 from terradyn.conventions import PARALLEL_TOLERANCE, frame_2d
 from terradyn.forces import _first_order_table, cohesive_depth, element_stresses, vertical_scale
 from terradyn.jit import compiled
@@ -67,10 +71,12 @@ __all__ = ["Evaluator"]
 #: square of the leading tolerance (the comparison is done on squares)
 _TOLERANCE2 = PARALLEL_TOLERANCE * PARALLEL_TOLERANCE
 
-# columns of the packed 3D body table: centre (0..2), normal (3..5), area (6)
-_COLUMNS_3D = 7
-# columns of the packed 2D body table: centre (0, 1), normal (2, 3), area (4)
-_COLUMNS_2D = 5
+# columns of the packed 3D body table: centre (0..2), normal (3..5), area (6), corner
+# reach (7), corner count (8), quad share (9), corners (10..21: up to 4 x 3)
+_COLUMNS_3D = 22
+# columns of the packed 2D body table: centre (0, 1), normal (2, 3), area (4), corner
+# reach (5), segment ends (6..9)
+_COLUMNS_2D = 10
 
 
 # ----------------------------------------------------------------------------------------
@@ -159,10 +165,23 @@ def _rft3d_pose(
         oz = m20 * cx + m21 * cy + m22 * cz
         depth = height - (oz + pz)
         a = body[i, 6]
-        submerged = (depth > 0.0) & (a > 0.0)
+        reach = body[i, 7]
+        if depth > reach:  # every corner under: the centre rule
+            fraction = 1.0
+        elif depth <= -reach:  # every corner above
+            fraction = 0.0
+            depth = 0.0
+        else:  # crossing the surface: its submerged part (terradyn.clipping)
+            depth, fraction = clip_element(
+                int(body[i, 8]), body[i, 9], depth,
+                height - (m20 * body[i, 10] + m21 * body[i, 11] + m22 * body[i, 12] + pz),
+                height - (m20 * body[i, 13] + m21 * body[i, 14] + m22 * body[i, 15] + pz),
+                height - (m20 * body[i, 16] + m21 * body[i, 17] + m22 * body[i, 18] + pz),
+                height - (m20 * body[i, 19] + m21 * body[i, 20] + m22 * body[i, 21] + pz),
+            )  # fmt: skip
+        submerged = (fraction > 0.0) & (a > 0.0)
         if record:
-            if depth > 0.0:
-                submerged_area += a
+            submerged_area += a * fraction
         elif not submerged:
             continue
         ox = m00 * cx + m01 * cy + m02 * cz
@@ -189,12 +208,12 @@ def _rft3d_pose(
         sx, sy, sz = rft3d_stress(
             nx, ny, nz, vx * inverse, vy * inverse, vz * inverse, coefficients, friction
         )
-        effective = depth + extra_depth
+        effective = depth + extra_depth * fraction
         if speed < rest_speed:  # the rest ramp (docs/threed.md, "The rest rule")
             effective = effective * (speed / rest_speed)
         sx, sy, sz = sx * effective, sy * effective, sz * effective
         if inertia != 0.0:
-            push = inertia * dot * dot
+            push = inertia * dot * dot * fraction
             sx, sy, sz = sx - push * nx, sy - push * ny, sz - push * nz
         if keep:
             stresses[i, 0], stresses[i, 1], stresses[i, 2] = sx, sy, sz
@@ -263,10 +282,11 @@ def _rft3d_steps(
 @compiled
 def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, heights, out):
     """Element states of every pose for the NumPy law path, into ``out``
-    (B, n, 14): offset from the moment point (3), facing normal (3),
-    velocity (3), ``n . v``, ``|v|``, depth, 1.0 where the element carries
-    stress (0.0 elsewhere) and 1.0 where it leads, by the rules of
-    :func:`_rft3d_pose`; a pose with a non-finite entry is all NaN."""
+    (B, n, 15): offset from the moment point (3), facing normal (3),
+    velocity (3), ``n . v``, ``|v|``, effective depth, 1.0 where the element
+    carries stress (0.0 elsewhere), 1.0 where it leads, and the submerged
+    fraction, by the rules of :func:`_rft3d_pose`; a pose with a non-finite
+    entry is all NaN."""
     several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
     for k in range(matrices.shape[0]):
         body = bodies[k] if several_bodies else bodies[0]
@@ -299,8 +319,25 @@ def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, h
             dot = nx * vx + ny * vy + nz * vz
             speed2 = vx * vx + vy * vy + vz * vz
             depth = height - (oz + p[2])
+            reach = body[i, 7]
+            if depth > reach:
+                fraction = 1.0
+            elif depth <= -reach:
+                depth, fraction = 0.0, 0.0
+            else:
+                depth, fraction = clip_element(
+                    int(body[i, 8]), body[i, 9], depth,
+                    height - (m[2, 0] * body[i, 10] + m[2, 1] * body[i, 11]
+                              + m[2, 2] * body[i, 12] + p[2]),
+                    height - (m[2, 0] * body[i, 13] + m[2, 1] * body[i, 14]
+                              + m[2, 2] * body[i, 15] + p[2]),
+                    height - (m[2, 0] * body[i, 16] + m[2, 1] * body[i, 17]
+                              + m[2, 2] * body[i, 18] + p[2]),
+                    height - (m[2, 0] * body[i, 19] + m[2, 1] * body[i, 20]
+                              + m[2, 2] * body[i, 21] + p[2]),
+                )  # fmt: skip
             lead = _leads_3d(dot, speed2, closed)
-            active = lead & (depth > 0.0) & (body[i, 6] > 0.0)
+            active = lead & (fraction > 0.0) & (body[i, 6] > 0.0)
             nx, ny, nz, dot = _facing(nx, ny, nz, dot, closed)
             row = out[k, i]
             row[0], row[1], row[2] = ox - lx, oy - ly, oz - lz
@@ -309,6 +346,7 @@ def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, h
             row[9], row[10], row[11] = dot, math.sqrt(speed2), depth
             row[12] = 1.0 if active else 0.0
             row[13] = 1.0 if lead else 0.0
+            row[14] = fraction
 
 
 @compiled
@@ -337,7 +375,16 @@ def _fourier2d_pose(body, angle, position, velocity, omega, table, parameters, h
         oz = s * cx + c * cz
         depth = height - (oz + pz)
         a = body[i, 4]
-        if not ((depth > 0.0) & (a > 0.0)):
+        reach = body[i, 5]
+        fraction = 1.0
+        if depth <= reach:  # not wholly under: its submerged part (terradyn.clipping)
+            if depth <= -reach:
+                continue
+            depth, fraction = clip_element(
+                2, 0.5, depth, height - (s * body[i, 6] + c * body[i, 7] + pz),
+                height - (s * body[i, 8] + c * body[i, 9] + pz), 0.0, 0.0,
+            )  # fmt: skip
+        if not ((fraction > 0.0) & (a > 0.0)):
             continue
         bx, bz = body[i, 2], body[i, 3]
         nx = c * bx - s * bz
@@ -348,7 +395,7 @@ def _fourier2d_pose(body, angle, position, velocity, omega, table, parameters, h
         if not lead:
             continue
         alpha_x, alpha_z = first_order_alpha(c2b, s2b, cg, sg, table)
-        weight = depth + offset
+        weight = depth + offset * fraction
         if rest_speed > 0.0:
             speed = math.sqrt(vx * vx + vz * vz)
             if speed < rest_speed:  # the rest ramp (docs/threed.md, "The rest rule")
@@ -388,8 +435,9 @@ def _fourier2d_batch(
 @compiled
 def _states_2d(bodies, angles, positions, velocities, omegas, point, heights, out):
     """Element states of every 2D pose for the general law path, into ``out``
-    (B, n, 8): offset from the moment point (2), normal (2), velocity (2),
-    ``|v|`` and depth; a pose with a non-finite entry is all NaN."""
+    (B, n, 9): offset from the moment point (2), normal (2), velocity (2),
+    ``|v|``, effective depth and submerged fraction (:mod:`terradyn.clipping`);
+    a pose with a non-finite entry is all NaN."""
     several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
     for k in range(angles.shape[0]):
         body = bodies[k] if several_bodies else bodies[0]
@@ -409,7 +457,11 @@ def _states_2d(bodies, angles, positions, velocities, omegas, point, heights, ou
             row[2], row[3] = c * bx - s * bz, s * bx + c * bz
             row[4], row[5] = vx, vz
             row[6] = math.sqrt(vx * vx + vz * vz)
-            row[7] = height - (oz + positions[k, 1])
+            pz = positions[k, 1]
+            row[7], row[8] = clip_element(
+                2, 0.5, height - (oz + pz), height - (s * body[i, 6] + c * body[i, 7] + pz),
+                height - (s * body[i, 8] + c * body[i, 9] + pz), 0.0, 0.0,
+            )  # fmt: skip
 
 
 # ----------------------------------------------------------------------------------------
@@ -473,7 +525,8 @@ def _finite_number(value, name, unit, *, minimum=None):
 
 
 def _body_tables(body):
-    """Packed (nb, n, 7) or (nb, n, 5) table of a single or batched body, and
+    """Packed (nb, n, 22) or (nb, n, 10) table of a single or batched body (the
+    columns of ``_COLUMNS_3D`` and ``_COLUMNS_2D``), and
     its dimension, count, number of bodies and closedness."""
     try:
         centres = np.asarray(body.centres, dtype=float)
@@ -495,7 +548,24 @@ def _body_tables(body):
         )
     dimension = centres.shape[-1]
     closed = bool(body.closed)
-    table = np.concatenate([centres, normals, areas[..., None]], axis=-1)
+    corners = getattr(body, "corners", None)
+    reach = corner_reach(centres, corners)
+    p = 0 if corners is None else np.shape(corners)[-2]
+    if p not in (2, 3, 4) or (dimension == 2) != (p == 2):  # the centre rule
+        p, points = 0, np.broadcast_to(centres[..., None, :], (*centres.shape[:-1], 1, dimension))
+        reach = np.zeros(areas.shape)
+    else:
+        points = np.asarray(corners, dtype=float)
+    padded = np.zeros((*centres.shape[:-1], 4 if dimension == 3 else 2, dimension))
+    padded[..., : points.shape[-2], :] = points
+    padded[..., points.shape[-2] :, :] = points[..., :1, :]
+    flat = padded.reshape(*centres.shape[:-1], -1)
+    if dimension == 3:
+        shares = quad_shares(points) if p == 4 else np.full(areas.shape, 0.5)
+        extra = [reach[..., None], np.full((*areas.shape, 1), float(p)), shares[..., None], flat]
+    else:
+        extra = [reach[..., None], flat]
+    table = np.concatenate([centres, normals, areas[..., None], *extra], axis=-1)
     if table.ndim == 2:
         table = table[None]
     return np.ascontiguousarray(table), dimension, closed
@@ -516,8 +586,10 @@ class Evaluator:
         A 2D (x, z) or 3D body in its own frame, or a batch of ``B0`` bodies
         (batch shape ``(B0,)``, e.g. padded by zero-area elements) for
         :meth:`evaluate_batch`.  Only ``centres``, ``normals``, ``areas`` and
-        the closedness ``closed`` are read; the
+        the closedness ``closed`` and ``corners`` are read; the
         arrays are copied once, so later changes to them are not seen.
+        Its ``corners`` (when it has them) make every element carry its
+        submerged part (:mod:`terradyn.clipping`).
     material : Material or stress law
         3D: anything :func:`terradyn.medium.medium_parameters` accepts
         (a 3D law, a 2D law through the Treers projection, or a Material,
@@ -885,7 +957,7 @@ class Evaluator:
         (B, n) and, when it holds ``stresses`` (B, n, 3) zeros, the stresses;
         a ``screened`` (B, n) entry removes those elements."""
         size, n = matrices.shape[0], self.count
-        states = np.empty((size, n, 14))
+        states = np.empty((size, n, 15))
         _states_3d(
             self._tables, matrices, positions, velocities, omegas, self.moment_point,
             self.closed, heights, states,
@@ -893,10 +965,10 @@ class Evaluator:
         carries = states[..., 12] != 0.0  # NaN rows (non-finite poses) included
         if records is not None:
             records["leading"] = states[..., 13] == 1.0
-            records["area"] = np.sum(self._tables[0, :, 6] * (states[..., 11] > 0.0), axis=-1)
+            records["area"] = np.sum(self._tables[0, :, 6] * states[..., 14], axis=-1)
             if records.get("screened") is not None:
                 carries &= ~records["screened"]
-        flat = states.reshape(-1, 14)
+        flat = states.reshape(-1, 15)
         active = np.flatnonzero(carries.reshape(-1))
         rows = flat[active]
         normals, velocity, speed = rows[:, 3:6], rows[:, 6:9], rows[:, 10]
@@ -906,12 +978,13 @@ class Evaluator:
             per_depth = np.stack(parts, axis=-1)
         else:
             per_depth = self.law.stress_per_depth(normals, velocity / speed[:, None])
-        effective = rows[:, 11] + self._extra_depth
+        effective = rows[:, 11] + self._extra_depth * rows[:, 14]
         if self.rest_speed > 0.0:
             effective = effective * np.minimum(1.0, speed / self.rest_speed)
         stresses = per_depth * effective[:, None]
         if self._inertial:
-            stresses = stresses - (self._inertial * rows[:, 9] ** 2)[:, None] * normals
+            push = self._inertial * rows[:, 9] ** 2 * rows[:, 14]
+            stresses = stresses - push[:, None] * normals
         if records is not None and records.get("stresses") is not None:
             records["stresses"].reshape(-1, 3)[active] = stresses
         areas = self._tables[:, :, 6].reshape(-1)
@@ -958,14 +1031,14 @@ class Evaluator:
         """Compiled element states, then :func:`terradyn.forces.element_stresses`
         (the core's own rules for any law) and the resultants."""
         size, n = angles.shape[0], self.count
-        states = np.empty((size, n, 8))
+        states = np.empty((size, n, 9))
         _states_2d(
             self._tables, angles, positions, velocities, omegas, self.moment_point, heights,
             states,
         )  # fmt: skip
         stresses, _ = element_stresses(
             states[..., 2:4], states[..., 4:6], states[..., 7], self.law,
-            closed=self.closed,
+            closed=self.closed, fractions=states[..., 8],
         )  # fmt: skip
         if self.rest_speed > 0.0:
             stresses = stresses * np.minimum(1.0, states[..., 6] / self.rest_speed)[..., None]

@@ -23,8 +23,10 @@ NumPy path of :func:`stress_per_depth`.
 
 In both dimensions:
 
-* Only submerged elements (centre below the free surface, ``depth > 0``)
-  carry stress.
+* Only submerged elements carry stress: by default an element whose centre
+  is below the free surface (``depth > 0``), at its centre's depth; with
+  ``fractions`` (:mod:`terradyn.clipping`, what every simulation path
+  passes) an element carries its submerged part, at its effective depth.
 * The cohesive offset [Pa] of the material (:func:`cohesive_offset`) enters
   as the extra depth ``c = offset / alpha_z`` of every submerged element,
   ``alpha_z`` the law's stress per depth on a horizontal face pushed
@@ -75,7 +77,7 @@ BLOCK_SIZE = 1 << 14
 
 @compiled
 def _first_order_stress_loop(
-    normals, velocities, depths, active, offset, closed, table, out, leading
+    normals, velocities, depths, active, offset, closed, table, out, leading, fractions
 ):
     """The fused compiled path of :func:`element_stresses` for a first-order
     Fourier law (2 x 3 x 3 table: the Li 2013 and full term sets).
@@ -90,6 +92,7 @@ def _first_order_stress_loop(
     """
     with_depths = depths.shape[0] > 0
     with_active = active.shape[0] > 0
+    with_fractions = fractions.shape[0] > 0
     for i in range(normals.shape[0]):
         c2b, s2b, cg, sg, sign, lead = frame_2d(
             normals[i, 0], normals[i, 1], velocities[i, 0], velocities[i, 1], closed
@@ -100,7 +103,10 @@ def _first_order_stress_loop(
         per_z = alpha_z * mask
         if with_depths:
             depth = depths[i]
-            weight = (depth + offset) * (1.0 if depth > 0.0 else 0.0)
+            if with_fractions:
+                weight = depth + offset * fractions[i]
+            else:
+                weight = (depth + offset) * (1.0 if depth > 0.0 else 0.0)
             if with_active:
                 weight = weight * active[i]
             per_x = per_x * weight
@@ -132,12 +138,12 @@ def _stress_per_depth_block(normals, velocities, law, closed):
     return per_depth * leading[..., None], leading
 
 
-def _compiled_stresses(normals, velocities, depths, active, law, table, closed):
+def _compiled_stresses(normals, velocities, depths, active, law, table, closed, fractions=None):
     """Broadcast, flatten and run :func:`_first_order_stress_loop`."""
     normals = normals_in = np.asarray(normals, dtype=float)
     velocities = velocities_in = np.asarray(velocities, dtype=float)
     extras = [None if values is None else np.asarray(values, dtype=float)
-              for values in (depths, active)]  # fmt: skip
+              for values in (depths, active, fractions)]  # fmt: skip
     motion_shape = np.broadcast_shapes(normals.shape[:-1], velocities.shape[:-1])
     shape = np.broadcast_shapes(motion_shape, *(e.shape for e in extras if e is not None))
 
@@ -145,12 +151,12 @@ def _compiled_stresses(normals, velocities, depths, active, law, table, closed):
         return np.ascontiguousarray(np.broadcast_to(values, (*shape, *tail)).reshape(-1, *tail))
 
     normals, velocities = flat(normals, (2,)), flat(velocities, (2,))
-    depths, active = (np.empty(0) if e is None else flat(e) for e in extras)
+    depths, active, fractions = (np.empty(0) if e is None else flat(e) for e in extras)
     out = np.empty((normals.shape[0], 2))
     leading = np.empty(normals.shape[0], dtype=bool)
     offset = cohesive_depth(law)
     _first_order_stress_loop(
-        normals, velocities, depths, active, offset, bool(closed), table, out, leading
+        normals, velocities, depths, active, offset, bool(closed), table, out, leading, fractions
     )
     if out.size == 0 and int(np.prod(motion_shape)) > 0:
         # an empty axis from depths or masks alone: no element was evaluated, but the
@@ -317,13 +323,17 @@ def _dimension(normals, name="normals"):
 
 
 def element_stresses(normals, velocities, depths, material, *, closed=True, inertia=0.0,
-                     active=None):  # fmt: skip
+                     active=None, fractions=None):  # fmt: skip
     """Stress on each element [Pa], in 2D or 3D: quasi-static RFT
     ``stress per depth * (depth + c)`` on leading, submerged (and, if given,
     active) elements, zero elsewhere, plus the optional inertial stress.
 
     ``c`` is :func:`cohesive_depth` (0 unless the material has a cohesive
-    offset); module notes for the rules.
+    offset); module notes for the rules.  With ``fractions``, ``depths`` are
+    the effective depths of elements that may cross the surface
+    (:func:`terradyn.clipping.effective_depths`) and the stress is the mean
+    over the element, ``stress per depth * (depth + c f)`` (plus ``f`` times
+    the inertial stress).
 
     Parameters
     ----------
@@ -347,6 +357,10 @@ def element_stresses(normals, velocities, depths, material, *, closed=True, iner
         quasi-static RFT.
     active : numpy.ndarray of bool, shape (..., n), optional
         Extra mask, e.g. not screened by shadowing.
+    fractions : numpy.ndarray, shape (..., n), optional
+        Submerged fraction of each element [-] (docs/model.md, "Depth of an
+        element"); None: the centre rule (``depths`` of the centres,
+        ``f = [depth > 0]``).
 
     Returns
     -------
@@ -370,36 +384,43 @@ def element_stresses(normals, velocities, depths, material, *, closed=True, iner
     """
     if _dimension(normals) == 3:
         return _stresses_3d(normals, velocities, depths, material, closed=closed,
-                            inertia=inertia, active=active)  # fmt: skip
+                            inertia=inertia, active=active, fractions=fractions)  # fmt: skip
     table = _first_order_table(material)
     if table is not None:
         stresses, leading = _compiled_stresses(
-            normals, velocities, depths, active, material, table, closed
+            normals, velocities, depths, active, material, table, closed, fractions
         )
     else:
         per_depth, leading = stress_per_depth(normals, velocities, material, closed=closed)
         depths = np.asarray(depths, dtype=float)
         # NaN * False is NaN: NaN stays NaN
-        weight = (depths + cohesive_depth(material)) * (depths > 0)
+        if fractions is None:
+            weight = (depths + cohesive_depth(material)) * (depths > 0)
+        else:
+            weight = depths + cohesive_depth(material) * np.asarray(fractions, dtype=float)
         if active is not None:
             weight = weight * np.asarray(active)
         stresses = per_depth * weight[..., None]
     if inertia:
         stresses = stresses + _inertial(normals, velocities, depths, leading, closed, inertia,
-                                        active)  # fmt: skip
+                                        active, fractions)  # fmt: skip
     return stresses, leading
 
 
-def _inertial(normals, velocities, depths, leading, closed, inertia, active):
-    """``-inertia (n . v)^2 n`` on leading, submerged, active elements [Pa]."""
+def _inertial(normals, velocities, depths, leading, closed, inertia, active, fractions):
+    """``-inertia (n . v)^2 n`` on leading, submerged, active elements [Pa]
+    (times the submerged fraction, when given)."""
     facing, _, normal_speed = facing_normals(normals, velocities, closed=closed)
     mask = leading & (np.asarray(depths, dtype=float) > 0)
     if active is not None:
         mask = mask & np.asarray(active, dtype=bool)
-    return -(float(inertia) * normal_speed**2 * mask)[..., None] * facing
+    scale = normal_speed**2 * mask
+    if fractions is not None:
+        scale = scale * np.asarray(fractions, dtype=float)
+    return -(float(inertia) * scale)[..., None] * facing
 
 
-def _stresses_3d(normals, velocities, depths, material, *, closed, inertia, active):
+def _stresses_3d(normals, velocities, depths, material, *, closed, inertia, active, fractions):
     """The 3D branch of :func:`element_stresses` (module notes)."""
     law = as_law3d(material)
     normals, leading, normal_speed = facing_normals(normals, velocities, closed=closed)
@@ -408,11 +429,15 @@ def _stresses_3d(normals, velocities, depths, material, *, closed, inertia, acti
     directions = velocities / np.where(speed > 0, speed, 1.0)[..., None]
     per_depth = law.stress_per_depth(normals, directions)
     depths = np.asarray(depths, dtype=float)
-    submerged = depths > 0
-    effective = depths
     offset = cohesive_depth(material, law=law)
-    if offset:
-        effective = depths + offset
+    if fractions is None:
+        submerged = depths > 0
+        share = submerged
+        effective = depths + offset if offset else depths
+    else:  # effective depths and submerged fractions (terradyn.clipping)
+        share = np.asarray(fractions, dtype=float)
+        submerged = share > 0
+        effective = depths + offset * share if offset else depths
     mask = leading & submerged
     if active is not None:
         mask = mask & np.asarray(active, dtype=bool)
@@ -420,7 +445,8 @@ def _stresses_3d(normals, velocities, depths, material, *, closed, inertia, acti
     weight = effective * mask  # NaN * False is NaN: NaN depths stay NaN
     stresses = per_depth * weight[..., None]
     if inertia:
-        stresses = stresses - (float(inertia) * normal_speed**2 * mask)[..., None] * normals
+        push = float(inertia) * normal_speed**2 * mask * share
+        stresses = stresses - push[..., None] * normals
     return stresses, leading
 
 

@@ -28,7 +28,7 @@ class ForceHistory:
         About the body-fixed ``moment_point`` [N m]; in 2D counter-clockwise
         (about -y).
     area : numpy.ndarray, shape (..., k)
-        Submerged area (elements whose centre is below the surface) [m^2].
+        Submerged area (the part of each element under the surface) [m^2].
     leading, screened : numpy.ndarray of bool, shape (..., n) or (..., k, n)
         Elements that lead, and leading elements screened by shadowing: the
         same at every depth of a translation (``(..., n)``), per step when

@@ -69,6 +69,7 @@ __all__ = ["KERNEL_SOURCES", "cache_directory", "compiled", "fingerprint"]
 KERNEL_SOURCES = (
     "jit.py",
     "conventions.py",
+    "clipping.py",
     "forces.py",
     "laws/fourier_kernel.py",
     "laws/rft3d_kernel.py",

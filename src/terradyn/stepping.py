@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from terradyn import _stepping3d
+from terradyn.clipping import effective_depths
 from terradyn.forces import element_stresses, resultants, stress_per_depth
 from terradyn.geometry.elements import Elements
 from terradyn.history import ForceHistory
@@ -244,7 +245,10 @@ def _steps_2d(body, material, motion, rotation, depth, *, surface, shadowing, po
     normals = np.einsum("kij,nj->kni", rotation, body.normals)
     centres = offsets + motion.positions[:, None, :]
     velocities = point_velocities(motion.velocities, motion.angular_velocities, offsets)
-    depths = surface.depth(centres)
+    height = level_height(surface)
+    corners = np.einsum("kij,npj->knpi", rotation, body.corners) + motion.positions[:, None, None]
+    # each element carries its submerged part (terradyn.clipping), in depth and in area
+    depths, fractions = effective_depths(height - centres[..., 1], height - corners[..., 1])
     lengths = np.broadcast_to(body.lengths, depths.shape)
     leading = stress_per_depth(normals, velocities, material, closed=body.closed)[1]
     shaded = (
@@ -253,11 +257,12 @@ def _steps_2d(body, material, motion, rotation, depth, *, surface, shadowing, po
         else np.zeros_like(leading)
     )
     stresses, _ = element_stresses(
-        normals, velocities, depths, material, closed=body.closed, active=~shaded
+        normals, velocities, depths, material, closed=body.closed, active=~shaded,
+        fractions=fractions,
     )
     lever = np.einsum("kij,j->ki", rotation, point)  # the moving moment point
     force, moment = resultants(stresses, body.areas, offsets, lever)
-    area = np.sum(body.areas * (depths > 0), axis=-1)
+    area = np.sum(body.areas * fractions, axis=-1)
     return ForceHistory(
         depth, force, moment, area, leading, shaded, stresses if return_stresses else None
     )

@@ -20,23 +20,27 @@ per element and one binning pass over the depths (:mod:`terradyn.binning`):
   the body's corners in 3D (a 3D body needs its corners for it);
 * the force ``w = area * stress per depth`` and its moment about the moment
   point, both linear in depth (2D: 2 + 1 columns; 3D: 3 + 3);
-* the submerged area (a step in depth) and, for dynamic RFT at a constant
-  ``speed``, the inertial force ``-lambda rho speed^2 (n . d)^2 n area`` of
-  each leading, unscreened element with its moment: constant once the
-  element is under, so step columns as well;
+* the submerged area (each element's area times its submerged fraction)
+  and, for dynamic RFT at a constant ``speed``, the inertial force
+  ``-lambda rho speed^2 (n . d)^2 n area`` of each leading, unscreened
+  element with its moment, on its submerged fraction as well;
 * a cohesive offset [Pa] as the extra depth
   :func:`terradyn.forces.cohesive_depth` of every submerged element.
 
 Depth convention: ``depths`` are depths of the body's lowest point below the
 free surface (its lowest corner when the body carries its corners, else its
 lowest element centre), so that at depth 0 the body just touches the
-surface.  An element is submerged when its centre is below the surface:
-``depth > h``, with ``h`` the height of its centre above the lowest point.
-This equals the stepping simulation of :func:`terradyn.kinematics.translation`
-started with the lowest point on the surface, to rounding
-(``tests/test_binning.py``).
+surface.  An element carries its submerged part (:mod:`terradyn.clipping`):
+from the depth at which its lowest corner goes under, its force grows as a
+quadratic (segment) or two cubics (triangle) in depth, and once its highest
+corner is under it follows the centre rule, ``depth - h`` with ``h`` the
+height of its centre above the lowest point (a 3D body without corners
+keeps the centre rule throughout).  This equals the stepping simulation of
+:func:`terradyn.kinematics.translation` started with the lowest point on the
+surface, to rounding (``tests/test_binning.py``, ``tests/test_clipping.py``).
 
-Cost ``O(n log k + k)`` for ``n`` elements and ``k`` depths (plus the
+Cost ``O(n log k + k + T)`` for ``n`` elements and ``k`` depths, ``T`` the
+(element, depth) pairs inside the elements' crossing windows (plus the
 shadowing), memory ``O(n + k)`` beyond the result; no ``depths x elements``
 array is formed unless the stresses are asked for.  Any rigid motion
 (rotation included) is :func:`terradyn.simulate`.
@@ -47,6 +51,7 @@ from __future__ import annotations
 import numpy as np
 
 from terradyn.binning import binned_sums
+from terradyn.clipping import effective_depths, quad_shares
 from terradyn.conventions import PARALLEL_TOLERANCE
 from terradyn.forces import cohesive_depth, stress_per_depth
 from terradyn.geometry.elements import Elements
@@ -139,6 +144,19 @@ def _per_depth_3d(body, law3d, d):
     return per_depth, leading, facing, dot
 
 
+def _corner_heights(body, lowest):
+    """Heights of the corners above the lowest point (..., n, p) [m] and the
+    quad shares, or (None, None) when the corners do not count (the centre
+    rule: a 3D body without corners, or not 2, 3 or 4 per element)."""
+    corners = body.corners
+    if corners is None or corners.shape[-2] not in (2, 3, 4):
+        return None, None
+    if (body.dimension == 2) != (corners.shape[-2] == 2):  # segments in 2D, faces in 3D
+        return None, None
+    shares = quad_shares(corners) if corners.shape[-2] == 4 else None
+    return corners[..., -1] - lowest[..., None], shares
+
+
 def translation_forces(
     body,
     material,
@@ -222,10 +240,13 @@ def translation_forces(
     if inertial:
         push = -inertial * float(speed) ** 2 * (dot * dot * active * leading)[..., None] * facing
         steps = np.concatenate([steps, push, _lever(lever, push)], axis=-1)
-    heights = body.centres[..., -1] - np.asarray(body.lowest_height(), dtype=float)[..., None]
-    # force, moment (linear in depth) and area (a step) by one binning pass: no
-    # (..., k, n) array; a cohesive offset acts as extra depth on every submerged element
-    linear, steps = binned_sums(heights, depths, linear, steps, offset=offset)
+    lowest = np.asarray(body.lowest_height(), dtype=float)[..., None]
+    heights = body.centres[..., -1] - lowest
+    corner_heights, shares = _corner_heights(body, lowest)
+    # force, moment and area by one binning pass, each element carrying its submerged
+    # part: no (..., k, n) array; a cohesive offset acts as extra depth on the submerged part
+    linear, steps = binned_sums(heights, depths, linear, steps, offset=offset,
+                                corner_heights=corner_heights, shares=shares)  # fmt: skip
     force, moment, area = linear[..., :dimension], linear[..., dimension:], steps[..., 0]
     if dimension == 2:
         moment = moment[..., 0]
@@ -235,13 +256,19 @@ def translation_forces(
     stresses = None
     if return_stresses:  # k x n by nature: the dense depths only when asked
         immersion = depths[..., :, None] - heights[..., None, :]  # (..., k, n)
-        element_depth = np.where(immersion > 0, immersion + offset, 0.0)
+        corner_depths = None
+        if corner_heights is not None:
+            corner_depths = depths[..., :, None, None] - corner_heights[..., None, :, :]
+        effective, fraction = effective_depths(
+            immersion, corner_depths, None if shares is None else shares[..., None, :]
+        )
+        element_depth = effective + offset * fraction
         keep = 1.0 if shaded is None else ~shaded[..., None, :]
         stresses = per_depth[..., None, :, :] * (element_depth * keep)[..., None]
         if inertial:
             kept = leading if shaded is None else leading & ~shaded
             push = -inertial * float(speed) ** 2 * (dot * dot * kept)[..., None] * facing
-            stresses = stresses + push[..., None, :, :] * (immersion > 0)[..., None]
+            stresses = stresses + push[..., None, :, :] * fraction[..., None]
     if shaded is None:
         shaded = np.zeros(leading.shape, dtype=bool)
     return ForceHistory._fresh(

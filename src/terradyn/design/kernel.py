@@ -8,12 +8,13 @@ faster by exact reformulations of the core:
   :func:`terradyn.shadowing.screened_translation` (interval stabbing; the
   same answer as the general ray test).
 * **Force at every depth by binning.**  ``F(D) = sum_n w_n max(0, D - h_n)``
-  is piecewise linear in the depth ``D``: ``D W(D) - H(D)``, where ``W`` and
-  ``H`` are cumulative sums over depth of ``w`` and ``w h`` binned by the
-  depth at which each element submerges (:class:`terradyn.binning.Submersion`,
-  the core's binning, shared with :func:`terradyn.force_vs_depth`).  That costs
-  ``O(n + k)`` per body instead of ``O(n k)``, and it is shared by every
-  direction of motion.
+  once a segment is wholly under (in its crossing window, the closed form
+  of :mod:`terradyn.clipping`) is piecewise linear in the depth ``D``:
+  ``D W(D) - H(D)``, where ``W`` and ``H`` are cumulative sums over depth
+  of ``w`` and ``w h`` binned by the depth at which each element submerges
+  (:class:`terradyn.binning.Submersion`, the core's binning, shared with
+  :func:`terradyn.force_vs_depth`).  That costs ``O(n + k)`` per body
+  instead of ``O(n k)``, and it is shared by every direction of motion.
 * **The law** is the core's :func:`terradyn.forces.stress_per_depth`, which
   evaluates a Fourier law without any trigonometry.
 
@@ -102,6 +103,9 @@ def translation_stress_per_depth(normals, direction, law, *, closed=True):
 
 
 def submersion_of(body, depths):
-    """:class:`Submersion` of a batched body (heights above its lowest point)."""
-    heights = body.centres[..., 1] - body.lowest_height()[..., None]
-    return Submersion(heights, depths)
+    """:class:`Submersion` of a batched body (heights of the centres and of the
+    segment ends above its lowest point: each segment carries its submerged
+    part, as in :func:`terradyn.force_vs_depth`)."""
+    lowest = body.lowest_height()[..., None]
+    heights = body.centres[..., 1] - lowest
+    return Submersion(heights, depths, corner_heights=body.corners[..., 1] - lowest[..., None])
