@@ -9,9 +9,16 @@ depth.  Timed (best of ``--repeat``):
   shadowing off (the references below do not screen);
 * sort + cumsum: a NumPy reference written here: the leading test, the law
   once per leading face (``law.stress_per_depth``), ``np.argsort`` of the
-  submersion heights, cumulative sums of ``w`` and ``w h`` (force and moment
-  columns) and of the areas, ``searchsorted`` of the depths, ``F(D) = D W(D) -
-  H(D)``; the leading test and the depth handling are inside the timing;
+  heights at which the faces are wholly under (their highest corners),
+  cumulative sums of ``w`` and ``w h`` (force and moment columns) and of the
+  areas, ``searchsorted`` of the depths, ``F(D) = D W(D) - H(D)``; plus, since
+  each face carries its submerged part (docs/model.md, "Depth of an element"),
+  the faces crossing the surface: every (face, depth) pair inside a face's
+  crossing window by ``np.repeat``, the triangle closed form on NumPy arrays
+  (:func:`_triangle_clip`, written here) and ``np.bincount`` over the depths.
+  The leading test and the depth handling are inside the timing.  (Until the
+  clipping, this reference had no crossing part: it computed the centre rule,
+  as terradyn did.);
 * dense: the same law values, then one (depths x faces) matrix product per
   block of 100 depths;
 * per-face loop: a Python loop over faces (leading test and law per face,
@@ -70,6 +77,26 @@ def _cumulative(columns):
 # ------------------------------------------------------------------------------- 3D
 
 
+def _triangle_clip(d1, d2, d3, centre):
+    """Effective depth and submerged fraction of triangles with corner depths
+    ``d1, d2, d3`` (NumPy arrays): the closed forms of docs/model.md; the centre
+    depth when every corner is under."""
+    d = np.sort(np.stack([d1, d2, d3]), axis=0)
+    d1, d2, d3 = d[0], d[1], d[2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        one_f = d3 * d3 / ((d3 - d1) * (d3 - d2))
+        dry = d1 * d1 / ((d2 - d1) * (d3 - d1))
+    one = (d2 <= 0) & (d3 > 0)
+    two = (d1 < 0) & (d2 > 0)
+    effective = np.where(d1 > 0, centre, 0.0)
+    fraction = np.where(d1 > 0, 1.0, 0.0)
+    effective = np.where(one, one_f * d3 / 3, effective)
+    fraction = np.where(one, one_f, fraction)
+    effective = np.where(two, (d1 + d2 + d3) / 3 - dry * d1 / 3, effective)
+    fraction = np.where(two, 1.0 - dry, fraction)
+    return effective, fraction
+
+
 def _weights_3d(body, law, direction):
     """Force per depth [N/m] of each face and its moment about the origin."""
     dot = body.normals @ direction
@@ -81,29 +108,49 @@ def _weights_3d(body, law, direction):
 
 def sort_cumsum_3d(body, law, direction, depths):
     w, m, _ = _weights_3d(body, law, direction)
-    heights = body.centres[:, 2] - body.lowest_height()
-    order = np.argsort(heights)
-    h = heights[order]
+    lowest = body.lowest_height()
+    heights = body.centres[:, 2] - lowest
+    corners = body.corners[..., 2] - lowest  # (n, 3)
+    top, bottom = corners.max(axis=1), corners.min(axis=1)
+    order = np.argsort(top)
     columns = np.column_stack([w[order], m[order]])  # (n, 6)
     linear = _cumulative(columns)
-    moments = _cumulative(columns * h[:, None])
+    moments = _cumulative(columns * heights[order, None])
     areas = np.concatenate([[0.0], np.cumsum(body.areas[order])])
-    under = np.searchsorted(h, depths, side="left")  # number of faces with h < D
+    under = np.searchsorted(top[order], depths, side="left")  # faces wholly under at D
     values = depths[:, None] * linear[under] - moments[under]
-    return values[:, :3], values[:, 3:], areas[under]
+    area = areas[under]
+    # the crossing windows: depths D with bottom < D <= top, per face
+    first = np.searchsorted(depths, bottom, side="right")
+    last = np.searchsorted(depths, top, side="right")
+    counts = last - first
+    face = np.repeat(np.arange(len(top)), counts)
+    starts = np.repeat(first - np.cumsum(counts) + counts, counts)
+    index = np.arange(len(face)) + starts  # the depth index of each pair
+    depth = depths[index]
+    effective, fraction = _triangle_clip(*(depth - corners[face].T), depth - heights[face])
+    k = len(depths)
+    weights = np.column_stack([w, m])[face] * effective[:, None]
+    for q in range(6):
+        values[:, q] += np.bincount(index, weights=weights[:, q], minlength=k)
+    area = area + np.bincount(index, weights=body.areas[face] * fraction, minlength=k)
+    return values[:, :3], values[:, 3:], area
 
 
 def dense_3d(body, law, direction, depths, block=100):
     w, m, _ = _weights_3d(body, law, direction)
-    heights = body.centres[:, 2] - body.lowest_height()
+    lowest = body.lowest_height()
+    heights = body.centres[:, 2] - lowest
+    corners = body.corners[..., 2] - lowest
     columns = np.column_stack([w, m])
     values = np.empty((len(depths), 6))
     areas = np.empty(len(depths))
     for first in range(0, len(depths), block):
         part = slice(first, first + block)
-        immersion = depths[part, None] - heights[None, :]
-        values[part] = np.maximum(immersion, 0.0) @ columns
-        areas[part] = (immersion > 0) @ body.areas
+        d = depths[part, None]
+        effective, fraction = _triangle_clip(*(d - corners.T[:, None, :]), d - heights[None, :])
+        values[part] = effective @ columns
+        areas[part] = fraction @ body.areas
     return values[:, :3], values[:, 3:], areas
 
 
@@ -114,8 +161,10 @@ def per_face_loop_3d(body, law, direction, depths, faces):
     lowest = body.lowest_height()
     for i in range(faces):
         normal, centre, a = body.normals[i], body.centres[i], body.areas[i]
-        under = np.maximum(depths - (centre[2] - lowest), 0.0)
-        area += a * (under > 0)
+        corner = body.corners[i, :, 2] - lowest
+        under, fraction = _triangle_clip(*(depths[None, :] - corner[:, None]),
+                                         depths - (centre[2] - lowest))  # fmt: skip
+        area += a * fraction
         if float(normal @ direction) <= PARALLEL_TOLERANCE:
             continue
         w = law.stress_per_depth(normal, direction) * a
@@ -204,16 +253,31 @@ def sort_cumsum_2d(body, law, direction, depths):
     w = per_depth * body.areas[:, None]
     r = body.centres
     lever = r[:, 0] * w[:, 1] - r[:, 1] * w[:, 0]
-    heights = body.centres[:, 1] - body.lowest_height()
-    order = np.argsort(heights)
-    h = heights[order]
-    columns = np.column_stack([w[order], lever[order]])  # (n, 3)
-    linear = _cumulative(columns)
-    moments = _cumulative(columns * h[:, None])
+    lowest = body.lowest_height()
+    heights = body.centres[:, 1] - lowest
+    ends = body.corners[..., 1] - lowest  # (n, 2)
+    top, bottom = ends.max(axis=1), ends.min(axis=1)
+    order = np.argsort(top)
+    columns = np.column_stack([w, lever])  # (n, 3)
+    linear = _cumulative(columns[order])
+    moments = _cumulative(columns[order] * heights[order, None])
     areas = np.concatenate([[0.0], np.cumsum(body.areas[order])])
-    under = np.searchsorted(h, depths, side="left")
+    under = np.searchsorted(top[order], depths, side="left")
     values = depths[:, None] * linear[under] - moments[under]
-    return values[:, :2], values[:, 2], areas[under]
+    area = areas[under]
+    # the crossing windows (bottom < D <= top): D_eff = hi^2 / (2 (hi - lo)), f = hi / (hi - lo)
+    first = np.searchsorted(depths, bottom, side="right")
+    counts = np.searchsorted(depths, top, side="right") - first
+    face = np.repeat(np.arange(len(top)), counts)
+    index = np.arange(len(face)) + np.repeat(first - np.cumsum(counts) + counts, counts)
+    hi = depths[index] - bottom[face]
+    fraction = hi / (top[face] - bottom[face])
+    effective = 0.5 * hi * fraction
+    k = len(depths)
+    for q in range(3):
+        values[:, q] += np.bincount(index, weights=columns[face, q] * effective, minlength=k)
+    area = area + np.bincount(index, weights=body.areas[face] * fraction, minlength=k)
+    return values[:, :2], values[:, 2], area
 
 
 def bench_2d(repeat):

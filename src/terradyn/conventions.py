@@ -52,6 +52,14 @@ Ties, decided once
 * Faces that lead while pointing upward (for example the top of a body moving
   up, or a face under an overhang moving sideways) use the same law with the
   same angle map; no special case.
+* 3D faces (``WALL_TOLERANCE``, set from float32 normal noise): a face of a
+  closed body leads when ``n . v > WALL_TOLERANCE |v|`` (faces within the
+  tolerance of parallel to their motion do not lead, on either side); an
+  element of an open shell that is edge-on (``|n . v| <= WALL_TOLERANCE |v|``)
+  meets the medium with both sides, its stress the mean of the two (the
+  normal parts cancel), so noise cannot pick a side; and the upward-face rule
+  of 3D-RFT turns a normal over only when ``n_z > WALL_TOLERANCE``: walls keep
+  their own normal.
 """
 
 from __future__ import annotations
@@ -67,6 +75,7 @@ __all__ = [
     "N_PER_CM3",
     "PARALLEL_TOLERANCE",
     "VERTICAL_TOLERANCE",
+    "WALL_TOLERANCE",
     "angles_from_cosines",
     "element_frame",
     "flat_pairs",
@@ -81,6 +90,17 @@ __all__ = [
 PARALLEL_TOLERANCE = 1e-9
 #: relative tolerance below which a horizontal velocity part counts as zero [-]
 VERTICAL_TOLERANCE = 1e-9
+#: tolerance of the 3D face-orientation tests [-]: a face of a closed 3D body leads
+#: when ``n . v > WALL_TOLERANCE |v|``, an element of an open 3D shell is edge-on when
+#: ``|n . v| <= WALL_TOLERANCE |v|``, and the upward-face rule of 3D-RFT turns a normal
+#: over when ``n_z > WALL_TOLERANCE`` (a wall, ``|n_z| <= WALL_TOLERANCE``, keeps its
+#: own normal).  Set from float32 normal noise: a float32 unit normal (the STL format
+#: stores float32) is rounded by up to 6e-8 per component, and normals computed from
+#: float32 vertices carry several ulps of the coordinates over the edge lengths, about
+#: 1e-6 on usual meshes; 2e-6 leaves a margin of 2 over that, and is still a tilt of
+#: 2e-6 rad, far below any physical one.  With 1e-9 the noise picked the side: a wall
+#: with ``n_z = +1e-7`` got a 20 % different drag than one with ``n_z = -1e-7``.
+WALL_TOLERANCE = 2e-6
 
 #: smallest positive normal float: the divisor floor of the frame (at rest, 0 / it = 0)
 _SMALLEST_NORMAL = 2.2250738585072014e-308

@@ -17,8 +17,9 @@ Physics: the rules of the core, to rounding.
   serves the steps of :func:`terradyn.simulate` (a motion's steps are a
   batch of poses; it then records the leading set, the submerged area and,
   when asked, the stresses).  A face of a
-  closed body leads when ``n . v > PARALLEL_TOLERANCE |v|``, an open shell
-  meets the medium with the side facing its motion, depth is ``surface_height
+  closed body leads when ``n . v > WALL_TOLERANCE |v|``, an open shell
+  meets the medium with the side facing its motion (an edge-on element,
+  ``|n . v| <= WALL_TOLERANCE |v|``, with the mean of its two sides), depth is ``surface_height
   - z`` (the depth of :class:`terradyn.surface.FlatSurface`), each face
   carries its submerged part (:mod:`terradyn.clipping`: the closed forms
   on the depths of its corners, evaluated only for faces whose centre is
@@ -58,7 +59,7 @@ import math
 import numpy as np
 
 from terradyn.clipping import clip_element, corner_reach, quad_shares
-from terradyn.conventions import PARALLEL_TOLERANCE, frame_2d
+from terradyn.conventions import WALL_TOLERANCE, frame_2d
 from terradyn.forces import _first_order_table, cohesive_depth, element_stresses, vertical_scale
 from terradyn.jit import compiled
 from terradyn.laws.fourier import first_order_alpha
@@ -68,8 +69,8 @@ from terradyn.surface import as_surface, level_height
 
 __all__ = ["Evaluator"]
 
-#: square of the leading tolerance (the comparison is done on squares)
-_TOLERANCE2 = PARALLEL_TOLERANCE * PARALLEL_TOLERANCE
+#: square of the 3D leading tolerance (the comparison is done on squares)
+_TOLERANCE2 = WALL_TOLERANCE * WALL_TOLERANCE
 
 # columns of the packed 3D body table: centre (0..2), normal (3..5), area (6), corner
 # reach (7), corner count (8), quad share (9), corners (10..21: up to 4 x 3)
@@ -95,7 +96,7 @@ def _not_finite(values):
 
 @compiled
 def _leads_3d(dot, speed2, closed):
-    """The 3D leading test of :mod:`terradyn.forces`: ``n . v > PARALLEL_TOLERANCE |v|`` on
+    """The 3D leading test of :mod:`terradyn.forces`: ``n . v > WALL_TOLERANCE |v|`` on
     squares for a closed body, any motion for an open shell; at rest
     (``|v|^2 = 0``, also by underflow) nothing leads."""
     if closed:
@@ -205,9 +206,11 @@ def _rft3d_pose(
         nx, ny, nz, dot = _facing(nx, ny, nz, dot, closed)
         speed = math.sqrt(speed2)
         inverse = 1.0 / speed
-        sx, sy, sz = rft3d_stress(
-            nx, ny, nz, vx * inverse, vy * inverse, vz * inverse, coefficients, friction
-        )
+        ux, uy, uz = vx * inverse, vy * inverse, vz * inverse
+        sx, sy, sz = rft3d_stress(nx, ny, nz, ux, uy, uz, coefficients, friction)
+        if not closed and dot * dot <= _TOLERANCE2 * speed2:  # edge-on: both sides
+            tx, ty, tz = rft3d_stress(-nx, -ny, -nz, ux, uy, uz, coefficients, friction)
+            sx, sy, sz = 0.5 * (sx + tx), 0.5 * (sy + ty), 0.5 * (sz + tz)
         effective = depth + extra_depth * fraction
         if speed < rest_speed:  # the rest ramp (docs/threed.md, "The rest rule")
             effective = effective * (speed / rest_speed)
@@ -282,11 +285,11 @@ def _rft3d_steps(
 @compiled
 def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, heights, out):
     """Element states of every pose for the NumPy law path, into ``out``
-    (B, n, 15): offset from the moment point (3), facing normal (3),
+    (B, n, 16): offset from the moment point (3), facing normal (3),
     velocity (3), ``n . v``, ``|v|``, effective depth, 1.0 where the element
-    carries stress (0.0 elsewhere), 1.0 where it leads, and the submerged
-    fraction, by the rules of :func:`_rft3d_pose`; a pose with a non-finite
-    entry is all NaN."""
+    carries stress (0.0 elsewhere), 1.0 where it leads, the submerged
+    fraction, and 1.0 for an edge-on element of an open shell, by the rules
+    of :func:`_rft3d_pose`; a pose with a non-finite entry is all NaN."""
     several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
     for k in range(matrices.shape[0]):
         body = bodies[k] if several_bodies else bodies[0]
@@ -347,6 +350,7 @@ def _states_3d(bodies, matrices, positions, velocities, omegas, point, closed, h
             row[12] = 1.0 if active else 0.0
             row[13] = 1.0 if lead else 0.0
             row[14] = fraction
+            row[15] = 1.0 if (not closed) and dot * dot <= _TOLERANCE2 * speed2 else 0.0
 
 
 @compiled
@@ -957,7 +961,7 @@ class Evaluator:
         (B, n) and, when it holds ``stresses`` (B, n, 3) zeros, the stresses;
         a ``screened`` (B, n) entry removes those elements."""
         size, n = matrices.shape[0], self.count
-        states = np.empty((size, n, 15))
+        states = np.empty((size, n, 16))
         _states_3d(
             self._tables, matrices, positions, velocities, omegas, self.moment_point,
             self.closed, heights, states,
@@ -968,7 +972,7 @@ class Evaluator:
             records["area"] = np.sum(self._tables[0, :, 6] * states[..., 14], axis=-1)
             if records.get("screened") is not None:
                 carries &= ~records["screened"]
-        flat = states.reshape(-1, 15)
+        flat = states.reshape(-1, 16)
         active = np.flatnonzero(carries.reshape(-1))
         rows = flat[active]
         normals, velocity, speed = rows[:, 3:6], rows[:, 6:9], rows[:, 10]
@@ -978,6 +982,11 @@ class Evaluator:
             per_depth = np.stack(parts, axis=-1)
         else:
             per_depth = self.law.stress_per_depth(normals, velocity / speed[:, None])
+        edge = rows[:, 15] != 0.0  # edge-on elements of an open shell: both sides
+        if edge.any():
+            other = self.law.stress_per_depth(-normals[edge], velocity[edge] / speed[edge, None])
+            per_depth = np.array(per_depth)
+            per_depth[edge] = 0.5 * (per_depth[edge] + other)
         effective = rows[:, 11] + self._extra_depth * rows[:, 14]
         if self.rest_speed > 0.0:
             effective = effective * np.minimum(1.0, speed / self.rest_speed)

@@ -11,12 +11,15 @@ NumPy path of :func:`stress_per_depth`.
 
 3D (``normals`` of shape ``(..., n, 3)``), the 3D form of the same rules:
 
-* A face of a closed body leads when ``n . v > PARALLEL_TOLERANCE |v|``
-  (the same tolerance as in 2D): faces parallel to their motion, such as the
-  side wall of a footpad pushed straight down, carry no stress.
+* A face of a closed body leads when ``n . v > WALL_TOLERANCE |v|``
+  (:data:`terradyn.conventions.WALL_TOLERANCE`, set from float32 normal
+  noise): faces parallel to their motion, such as the side wall of a footpad
+  pushed straight down, carry no stress, whatever the noise in their normals.
 * An element of an open (two-sided) shell meets the medium with the face
   that looks along its motion: its normal is flipped where ``n . v < 0``, and
-  every moving element leads (as 2D open profiles do).
+  every moving element leads (as 2D open profiles do); an edge-on element
+  (``|n . v| <= WALL_TOLERANCE |v|``) meets it with both sides, its stress
+  the mean of the two, so that noise cannot pick a side.
 * The quasi-static stress is ``law.stress_per_depth(n, v/|v|) * (depth +
   c)`` with the 3D law of :func:`terradyn.laws.as_law3d` (a 2D law through
   the Treers et al. 2021 projection).
@@ -48,7 +51,7 @@ from __future__ import annotations
 import numpy as np
 
 from terradyn.conventions import (
-    PARALLEL_TOLERANCE,
+    WALL_TOLERANCE,
     angles_from_cosines,
     element_frame,
     frame_2d,
@@ -310,7 +313,7 @@ def facing_normals(normals, velocities, *, closed=True):
     speed = np.linalg.norm(velocities, axis=-1)
     dot = np.sum(normals * velocities, axis=-1)
     if closed:
-        return normals, dot > PARALLEL_TOLERANCE * speed, dot
+        return normals, dot > WALL_TOLERANCE * speed, dot
     flip = np.where(dot < 0, -1.0, 1.0)
     return normals * flip[..., None], speed > 0, dot * flip
 
@@ -428,6 +431,13 @@ def _stresses_3d(normals, velocities, depths, material, *, closed, inertia, acti
     speed = np.linalg.norm(velocities, axis=-1)
     directions = velocities / np.where(speed > 0, speed, 1.0)[..., None]
     per_depth = law.stress_per_depth(normals, directions)
+    if not closed:  # edge-on elements of an open shell: the mean of both sides
+        edge = np.broadcast_to(np.abs(normal_speed) <= WALL_TOLERANCE * speed, per_depth.shape[:-1])
+        if edge.any():
+            per_depth = np.array(per_depth)
+            flipped = np.broadcast_to(normals, per_depth.shape)[edge]
+            along = np.broadcast_to(directions, per_depth.shape)[edge]
+            per_depth[edge] = 0.5 * (per_depth[edge] + law.stress_per_depth(-flipped, along))
     depths = np.asarray(depths, dtype=float)
     offset = cohesive_depth(material, law=law)
     if fractions is None:

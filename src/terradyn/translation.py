@@ -11,8 +11,9 @@ per element and one binning pass over the depths (:mod:`terradyn.binning`):
   2D, :func:`terradyn.forces.stress_per_depth` (the compiled Fourier path);
   3D, ``law.stress_per_depth(n, d)`` [N/m^3] once on the leading faces, with
   the leading test and the open-shell flip of :mod:`terradyn.forces` (a
-  closed body's face leads when ``n . d > PARALLEL_TOLERANCE``; every face
-  of an open shell leads, with its normal turned to face ``d``);
+  closed body's face leads when ``n . d > WALL_TOLERANCE``; every face
+  of an open shell leads, with its normal turned to face ``d``, an edge-on
+  one with the mean of its two sides);
 * shadowing (``shadowing=True``): leading elements with another part of the
   body in front of them along ``d`` carry nothing; parallel rays, computed
   once: :func:`terradyn.shadowing.screened_translation` in 2D,
@@ -52,7 +53,7 @@ import numpy as np
 
 from terradyn.binning import binned_sums
 from terradyn.clipping import effective_depths, quad_shares
-from terradyn.conventions import PARALLEL_TOLERANCE
+from terradyn.conventions import WALL_TOLERANCE
 from terradyn.forces import cohesive_depth, stress_per_depth
 from terradyn.geometry.elements import Elements
 from terradyn.history import ForceHistory
@@ -132,7 +133,7 @@ def _per_depth_3d(body, law3d, d):
     normals = body.normals
     dot = normals @ d  # (..., n): n . d
     if body.closed:
-        leading = dot > PARALLEL_TOLERANCE  # |d| = 1 (forces.facing_normals)
+        leading = dot > WALL_TOLERANCE  # |d| = 1 (forces.facing_normals)
         facing = normals
     else:  # open shell: every face leads with the side that looks along d
         leading = np.ones(dot.shape, dtype=bool)
@@ -141,6 +142,10 @@ def _per_depth_3d(body, law3d, d):
     per_depth = np.zeros(normals.shape)
     if leading.any():
         per_depth[leading] = law3d.stress_per_depth(facing[leading], d)
+    if not body.closed:  # edge-on: both sides meet the medium (terradyn.conventions)
+        edge = dot <= WALL_TOLERANCE
+        if edge.any():
+            per_depth[edge] = 0.5 * (per_depth[edge] + law3d.stress_per_depth(-facing[edge], d))
     return per_depth, leading, facing, dot
 
 

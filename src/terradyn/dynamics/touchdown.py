@@ -13,8 +13,9 @@ the dynamic-RFT inertial term when asked) is integrated with
 sinking: the event ``v_z = -STOP_TOLERANCE |v|`` (crossing upward), which is
 ``v_z = 0`` to within twice the leading-face tolerance of
 :mod:`terradyn.conventions`.  A pad still sliding sideways comes to rest
-vertically at ``v_z = -1e-9 |v|``, where its bottom stops leading; the
-event fires just before, at ``-2e-9 |v|`` (without the band the integrator
+vertically at ``v_z = -WALL_TOLERANCE |v|`` (2e-6, the 3D leading-face
+tolerance), where its bottom stops leading; the event fires just before, at
+``-4e-6 |v|`` (without the band the integrator
 would chatter on the leading threshold for ever).  Under quasi-static RFT the
 force depends on the direction of motion only, so this stop is exact and the
 medium then holds the pad (its resistance at the stop depth exceeds ``m g``).
@@ -46,7 +47,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from terradyn.checks import positive
-from terradyn.conventions import PARALLEL_TOLERANCE
+from terradyn.conventions import WALL_TOLERANCE
 from terradyn.evaluator import Evaluator
 from terradyn.geometry.elements import Elements
 from terradyn.gravity import at_gravity, surface_gravity
@@ -227,8 +228,8 @@ class _Ground:
 
 
 #: the leg has stopped sinking when ``v_z >= -STOP_TOLERANCE |v|`` [-]: twice the
-#: leading-face tolerance of :mod:`terradyn.conventions`
-STOP_TOLERANCE = 2.0 * PARALLEL_TOLERANCE
+#: 3D leading-face tolerance of :mod:`terradyn.conventions`
+STOP_TOLERANCE = 2.0 * WALL_TOLERANCE
 
 
 def _integrate(ground, mass, gravity, state, t0, max_time, crush_force, rtol):

@@ -29,13 +29,14 @@ With ``n = (cos psi sin beta, sin psi sin beta, -cos beta)`` and ``beta`` in
 lower side; the motion (``gamma`` in [-pi/2, pi/2]) tells which side leads,
 as in Li's 2D law.  terradyn therefore evaluates the cubic with the
 element's normal when it points down or sideways and with its reverse when
-it points up (``n_z > VERTICAL_TOLERANCE``); the stress is the same vector
+it points up (``n_z > WALL_TOLERANCE``, float32 normal noise); the stress is the same vector
 either way it is written.  Evaluated literally on an upward normal
 (``x2 < 0``), the cubic leaves that range: a horizontal plate pulled straight
 up would be pushed *out* with ``alpha_z = +2.05``, while on its lower normal
 it is held back with ``alpha_z = -0.079`` (Li's 2D law: ``-0.25``).  This is
 terradyn's reading of the parametrisation, to be checked against the paper's
-tool.  Exactly vertical faces keep their own (leading) normal.
+tool.  Walls (``|n_z| <= WALL_TOLERANCE``) keep their own (leading) normal, so
+that float32 noise in a mesh's normals cannot pick the side.
 
 This module holds the value :class:`RFT3DLaw`.  The coefficients and the
 medium scale are in :mod:`terradyn.laws.rft3d_coefficients`, the compiled

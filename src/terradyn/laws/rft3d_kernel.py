@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from terradyn.conventions import VERTICAL_TOLERANCE
+from terradyn.conventions import WALL_TOLERANCE
 from terradyn.jit import compiled
 
 __all__ = ["rft3d_stress", "rft3d_stress_arrays"]
@@ -40,7 +40,9 @@ def rft3d_stress(nx, ny, nz, vx, vy, vz, coefficients, surface_friction):
     -------
     sx, sy, sz : float
     """
-    if nz > VERTICAL_TOLERANCE:  # the plate's lower normal (:mod:`terradyn.laws.rft3d` notes)
+    # the plate's lower normal (:mod:`terradyn.laws.rft3d` notes); a wall (|n_z| within the
+    # float32 noise of terradyn.conventions.WALL_TOLERANCE) keeps its own normal
+    if nz > WALL_TOLERANCE:
         nx, ny, nz = -nx, -ny, -nz
     x1, x2 = -vz, -nz
     x3 = nx * vx + ny * vy + nz * vz
