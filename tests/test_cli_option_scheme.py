@@ -25,7 +25,7 @@ WORDS = (
     "shape", "size", "speed", "speeds", "steady", "fraction", "steps", "stroke", "surface",
     "table", "terms", "thickness", "top", "unit", "width", "workers", "crush", "version",
     "overwrite", "intercept", "span", "method", "memory", "timeout", "robustness",
-    "help",
+    "help", "uncertainty",
 )  # fmt: skip
 
 _UNIT = "(?:" + "|".join(UNITS) + ")"

@@ -75,7 +75,7 @@ def draw_body(axis, body, *, offset=(0.0, 0.0), leading=None, screened=None, uni
     return axis
 
 
-def force_figure(body, history, *, intrusion_angle, title=None):
+def force_figure(body, history, *, intrusion_angle, title=None, bands=None):
     """Force against depth beside the intruder at its final depth.
 
     The intruder is drawn with leading elements red, screened elements
@@ -89,6 +89,9 @@ def force_figure(body, history, *, intrusion_angle, title=None):
     intrusion_angle : float
         Intrusion angle [rad], for the arrow and label.
     title : str, optional
+    bands : ForceBands, optional
+        From :func:`terradyn.bands.force_bands`: the central intervals of
+        ``Fz`` and ``Fx`` are shaded.
 
     Returns
     -------
@@ -97,6 +100,13 @@ def force_figure(body, history, *, intrusion_angle, title=None):
     plt = pyplot()
     figure, (left, right) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     depth_cm = history.depth / 0.01
+    if bands is not None:
+        share = f"{100 * bands.interval[0]:g}-{100 * bands.interval[1]:g}%"
+        for column, name, color in ((1, "F_z", "tab:blue"), (0, "F_x", "tab:green")):
+            right.fill_between(
+                bands.depth / 0.01, bands.low[:, column], bands.high[:, column], color=color,
+                alpha=0.2, linewidth=0, label=rf"${name}$ {share} of {bands.members} draws",
+            )  # fmt: skip
     right.plot(depth_cm, history.force[:, 1], label=r"$F_z$", color="tab:blue")
     right.plot(depth_cm, history.force[:, 0], "--", label=r"$F_x$", color="tab:green")
     right.set_xlabel("depth of lowest point [cm]")

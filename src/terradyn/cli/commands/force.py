@@ -101,6 +101,14 @@ def register(subparsers):
         "--steps", type=count_type("--steps"), default=101, help="number of depths from 0"
     )
     parser.add_argument("--no-shadowing", action="store_true", help="switch shadowing off")
+    parser.add_argument(
+        "--uncertainty",
+        type=count_type("--uncertainty"),
+        default=None,
+        metavar="N",
+        help="draw N laws from the material's ensemble (seed 0) and add the median and the "
+        "5-95%% interval of Fx, Fz and the moment as columns *_p05, *_p50, *_p95",
+    )
     parser.add_argument("-o", "--output", required=True, help="output CSV file")
     parser.add_argument("--plot", default=None, help="also write a PNG figure here")
     parser.set_defaults(handler=run)
@@ -138,6 +146,11 @@ def run(args):
         },
     )
     material = materials.resolve(args.material, argument="--material")
+    if args.uncertainty is not None and material.ensemble is None:
+        raise CommandError(
+            f"--uncertainty: material {material.name!r} has no ensemble to draw laws from "
+            "(fit it with a bootstrap: terradyn fit), or leave out --uncertainty"
+        )
     if shape_file:
         body = user_shape(read_points(args.shape), args)
     else:
@@ -153,17 +166,29 @@ def run(args):
             "force: the forces overflow (not finite); check the sizes: --depth-cm, "
             "--width-cm, the shape and the material's coefficients"
         )
+    header = ["depth_m", "fx_N", "fz_N", "moment_N_m", "submerged_area_m2"]
+    columns = [history.depth, history.force[:, 0], history.force[:, 1], history.moment,
+               history.area]  # fmt: skip
+    bands = None
+    if args.uncertainty is not None:
+        from terradyn.bands import force_bands
+
+        bands = force_bands(
+            body, material, intrusion_angle=gamma, depths=depths, samples=args.uncertainty,
+            shadowing=not args.no_shadowing,
+        )  # fmt: skip
+        percents = [f"p{round(100 * q):02d}" for q in (bands.interval[0], 0.5, bands.interval[1])]
+        forces = (bands.low, bands.median, bands.high)
+        moments = (bands.moment_low, bands.moment_median, bands.moment_high)
+        values = {"fx_N": [b[:, 0] for b in forces], "fz_N": [b[:, 1] for b in forces],
+                  "moment_N_m": list(moments)}  # fmt: skip
+        for name, series in values.items():
+            header += [f"{name}_{p}" for p in percents]
+            columns += series
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(["depth_m", "fx_N", "fz_N", "moment_N_m", "submerged_area_m2"])
-    for row in zip(
-        history.depth,
-        history.force[:, 0],
-        history.force[:, 1],
-        history.moment,
-        history.area,
-        strict=True,
-    ):
+    writer.writerow(header)
+    for row in zip(*columns, strict=True):
         writer.writerow([f"{value:.10g}" for value in row])
     figure = None
     if args.plot:
@@ -174,6 +199,7 @@ def run(args):
             body,
             history,
             intrusion_angle=gamma,
+            bands=bands,
             title=f"{args.shape} in {material.name}, beta = {args.attack_angle_deg:g} deg",
         )
         save(figure, args.plot)
