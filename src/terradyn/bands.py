@@ -128,7 +128,10 @@ def _linear(body, material, coefficients, offsets, options):
     count = len(terms)
 
     def law(vector, lateral):
-        planar = law_type(terms, vector)
+        # only the terms in use: a one-term law's tables are built fast
+        used = np.flatnonzero(vector)
+        used = used if used.size else np.array([0])
+        planar = law_type(tuple(terms[i] for i in used), vector[used])
         return ProjectedLaw(planar, lateral=lateral) if three else planar
 
     # basis: every unit term (3D: projected without lateral stress), and in 3D
@@ -138,7 +141,7 @@ def _linear(body, material, coefficients, offsets, options):
     weights = coefficients
     if three:
         basis.append((np.zeros(count), 1.0))
-        scale_2d = np.array([float(law_type(terms, row).alpha(0.0, np.pi / 2)[1]) for row in eye])
+        scale_2d = np.array([float(law(row, 0.0).alpha(0.0, np.pi / 2)[1]) for row in eye])
         weights = np.concatenate(
             [coefficients, TREERS2021_LATERAL_RATIO * (coefficients @ scale_2d)[:, None]], axis=1
         )
