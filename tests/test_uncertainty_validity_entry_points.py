@@ -36,3 +36,20 @@ def test_a_touchdown_faster_than_the_measured_speed_warns():
         td.dynamics.touchdown(leg, material, velocity=[0.0, 0.0, -0.3])
     messages = _messages(caught)
     assert any("speed" in m and "demo-powder" in m for m in messages), messages
+
+
+def test_force_vs_depth_flags_depths_in_cm_and_an_extraction():
+    """Regression (issue 10): ``depths=[5]`` for a 3 cm plate (5 cm meant) gave 730 N
+    without a word; and (issue 11) an extraction outside the measured gamma range warns."""
+    from terradyn.geometry.plausibility import PlausibilityWarning
+
+    forget_warnings()
+    plate = td.geometry.plate(length=0.03, width=0.03)
+    material = td.materials.get("demo-powder")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        td.force_vs_depth(plate, material, intrusion_angle=np.pi / 2, depths=[5.0])
+        td.force_vs_depth(plate, material, intrusion_angle=-np.pi / 4, depths=[0.02])
+    plausibility = [str(w.message) for w in caught if issubclass(w.category, PlausibilityWarning)]
+    assert len(plausibility) == 1 and "5 m" in plausibility[0]
+    assert any("intrusion angle -45 deg" in m for m in _messages(caught))

@@ -51,11 +51,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from terradyn import validity
 from terradyn.binning import binned_sums
 from terradyn.clipping import effective_depths, quad_shares
 from terradyn.conventions import WALL_TOLERANCE
 from terradyn.forces import cohesive_depth, stress_per_depth
 from terradyn.geometry.elements import Elements
+from terradyn.geometry.plausibility import check_depths
 from terradyn.history import ForceHistory
 from terradyn.kinematics import unit_direction
 from terradyn.laws.projection import as_law3d
@@ -470,6 +472,12 @@ def force_vs_depth(
     if not inertia and speed is not None:
         gravity = medium_parameters(material, inertia=False)[3]
         warn_froude(speed, gravity, float(body.size()))
+    check_depths(body, depths, stacklevel=3)  # depths in cm given as metres
+    horizontal = float(np.hypot(*unit[:-1])) if dimension == 3 else abs(float(unit[0]))
+    validity.check(  # the range the material was measured on
+        material, intrusion_angle=float(np.arctan2(-unit[-1], horizontal)),
+        depth=float(depths.max()), speed=speed,
+    )  # fmt: skip
     return translation_forces(
         body, material, unit, depths, shadowing=bool(shadowing), moment_point=moment_point,
         inertia=bool(inertia), speed=speed, return_stresses=bool(return_stresses),
