@@ -138,14 +138,20 @@ def count_type(option, *, minimum=1):
     return parse
 
 
-def _budget(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of GB, got {text!r}") from None
-    if not math.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"expected a positive number of GB, got {text!r}")
-    return value
+def positive_number(*, unit, quantity="value"):
+    """An argparse ``type``: one positive finite number in ``unit`` (the one
+    parser of such options; argparse names the option in its error line)."""
+
+    def parse(text):
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number [{unit}], got {text!r}") from None
+        if not math.isfinite(value) or value <= 0:
+            raise argparse.ArgumentTypeError(f"expected a positive {quantity} [{unit}], got {text}")
+        return value
+
+    return parse
 
 
 def add_memory_budget_option(parser):
@@ -154,7 +160,7 @@ def add_memory_budget_option(parser):
 
     parser.add_argument(
         MEMORY_BUDGET_OPTION,
-        type=_budget,
+        type=positive_number(unit="GB", quantity="memory budget"),
         default=None,
         metavar="GB",
         help=f"memory budget [GB]: sizes that need more are refused before they start "

@@ -15,7 +15,7 @@ import warnings
 
 import numpy as np
 
-from terradyn.cli.options import OneLineParser, count, number_list
+from terradyn.cli.options import OneLineParser, count, number_list, positive_number
 from terradyn.conventions import CM
 
 __all__ = [
@@ -65,16 +65,8 @@ def angle_list(text):
 
 
 def positive_cm(name, *, unit="cm", quantity="length"):
-    def parse(text):
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number [{unit}], got {text!r}") from None
-        if not np.isfinite(value) or value <= 0:
-            raise argparse.ArgumentTypeError(f"expected a positive {quantity} [{unit}], got {text}")
-        return value
-
-    return parse
+    """A positive finite length option [cm] (``name`` kept for the callers' readability)."""
+    return positive_number(unit=unit, quantity=quantity)
 
 
 def cm_list(name):
@@ -276,14 +268,6 @@ def check_design_size(family, args, *, shapes_at_once):
     )
 
 
-def _timeout(text):
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
-    if not np.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text}")
-    return value
 
 
 #: seconds to wait for a scheduler to answer (Dask's own default is 30 s)
@@ -300,7 +284,7 @@ def add_scheduler_options(parser):
     )
     parser.add_argument(
         "--scheduler-timeout-s",
-        type=_timeout,
+        type=positive_number(unit="s", quantity="timeout"),
         default=DEFAULT_SCHEDULER_TIMEOUT,
         help=f"seconds to wait for the scheduler to answer (default {DEFAULT_SCHEDULER_TIMEOUT:g})",
     )
