@@ -9,7 +9,8 @@ import pyarrow.parquet as pq
 import pytest
 
 from terradyn.design import FootpadFamily
-from terradyn.study.findings import classify_shapes, study_findings
+from terradyn.design.shape_classes import shape_classes
+from terradyn.study.findings import study_findings
 from terradyn.study.runner import run_study
 
 
@@ -55,7 +56,7 @@ def test_summary_extremes_are_the_table_extremes(study):
     summary = result.summary_path.read_text()
     shapes, fz, stress = (table.column(n).to_numpy() for n in ("shape", "fz_N", "stress_Pa"))
     gammas = table.column("gamma_deg").to_numpy()
-    classes = classify_shapes(family, family.control_depths(shapes))
+    classes = shape_classes(family, family.control_depths(shapes))
     for gamma in (20.0, 45.0, 90.0):
         rows = np.flatnonzero(gammas == gamma)
         best = rows[np.argmax(fz[rows])]
@@ -73,7 +74,7 @@ def test_findings_follow_the_table_not_the_text(study):
     # make a wedge the best in stress at every angle: finding 1 must flip to False
     shapes = table.column("shape").to_numpy()
     wedge = np.flatnonzero(
-        classify_shapes(family, family.control_depths(np.arange(family.size))) == "wedge"
+        shape_classes(family, family.control_depths(np.arange(family.size))) == "wedge"
     )[0]
     stress = table.column("stress_Pa").to_numpy().copy()
     stress[shapes == wedge] = 10 * np.nanmax(stress)

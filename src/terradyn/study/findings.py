@@ -40,7 +40,6 @@ __all__ = [
     "SHAPE_CLASSES",
     "STATUSES",
     "Finding",
-    "classify_shapes",
     "family_of",
     "status_of",
     "study_findings",
@@ -60,32 +59,6 @@ STATUSES = (
     "contradicted",
     "not checked",
 )
-
-
-def classify_shapes(family, free_depths):
-    """Class of each shape of ``family`` from its bottom curve.
-
-    :func:`terradyn.design.shape_classes.shape_classes` (the geometry, not the
-    control depths).
-
-    Parameters
-    ----------
-    family : FootpadFamily
-    free_depths : array_like, shape (B, n_free)
-        Free control depths [m].
-
-    Returns
-    -------
-    numpy.ndarray of str, shape (B,)
-
-    Examples
-    --------
-    >>> from terradyn.design import default_family
-    >>> family = default_family()
-    >>> classify_shapes(family, family.control_depths([0, 7775])).tolist()
-    ['thin flat', 'tub']
-    """
-    return shape_classes(family, free_depths)
 
 
 def family_of(table):
@@ -115,7 +88,7 @@ def table_classes(table, *, family=None):
     family = family_of(table) if family is None else family
     shapes = column(table, "shape").astype(np.int64)
     unique, inverse = np.unique(shapes, return_inverse=True)
-    return classify_shapes(family, family.control_depths(unique))[inverse]
+    return shape_classes(family, family.control_depths(unique))[inverse]
 
 
 @dataclass(frozen=True)

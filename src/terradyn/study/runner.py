@@ -32,10 +32,10 @@ import numpy as np
 from terradyn.design.families import FootpadFamily, default_family
 from terradyn.design.optimisation import optimize
 from terradyn.design.ranking import column, pareto_front, rows_at_angle
-from terradyn.design.shape_classes import ClassRule
+from terradyn.design.shape_classes import ClassRule, shape_classes
 from terradyn.design.sweeps import DEFAULT_INTRUSION_ANGLES, SweepSpec, check_folder, sweep
 from terradyn.io.outputs import check_replaceable, output_folder
-from terradyn.study.findings import classify_shapes, study_findings, table_classes
+from terradyn.study.findings import study_findings, table_classes
 from terradyn.study.report import (
     Block,
     angle_blocks,
@@ -365,7 +365,7 @@ def _write_figures(figure_dir, spec, table, other_table, other_material, *, k, g
 
     family, main_material = spec.family, spec.material
     samples = _sample_shapes(table, family)
-    sample_classes = classify_shapes(family, family.control_depths(samples))
+    sample_classes = shape_classes(family, family.control_depths(samples))
     labels = [f"shape {i} ({c})" for i, c in zip(samples, sample_classes, strict=True)]
     curve_gamma = np.radians(CURVE_GAMMA_DEG)
     curves = _force_curves(spec, samples, labels, curve_gamma)
