@@ -427,3 +427,16 @@ def test_invalid_inputs_name_the_argument():
         Evaluator(object(), LI)
     with pytest.raises(AttributeError, match=r"^surface_height: an Evaluator cannot be changed"):
         evaluator.surface_height = 1.0
+
+
+def test_a_non_finite_2d_pose_gives_nan_on_the_general_law_path_too():
+    """Review fix: the NumPy 2D path ignored a NaN x-position and returned finite forces,
+    where the compiled Fourier path gives NaN (NaN in, NaN out)."""
+    body = td.geometry.wedge(length=0.05, height=0.02, width=0.03)
+    law = _AngleOnlyLaw(LI.law)
+    evaluator = Evaluator(body, law)
+    assert not evaluator.compiled
+    force, moment = evaluator.evaluate(np.array([np.nan, -0.01]), 0.1, np.array([0.0, -0.1]), 0.0)
+    assert np.isnan(force).all() and np.isnan(moment)
+    fine, _ = evaluator.evaluate(np.array([0.0, -0.01]), 0.1, np.array([0.0, -0.1]), 0.0)
+    assert np.isfinite(fine).all() and np.abs(fine).max() > 0

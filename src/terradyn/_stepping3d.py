@@ -12,8 +12,9 @@ quads, ``p = 4``, are split in two): a general motion runs the exact
 general-ray test :func:`terradyn.shadowing3d.screened_3d` at every step,
 ``O(n m)`` per step; a translation runs the parallel-ray test
 :func:`terradyn.shadowing3d.screened_translation_3d` once.  Measured on the
-2-core development machine, a 1,920-face sphere: 12.8 ms per step for the
-general test against ~0.05 ms for the forces themselves, which is why 3D
+2-core development machine by ``benchmarks/bench_evaluator.py``, a 1,920-face
+sphere: about 13 ms per step with the general test against about 0.07 ms for
+the step's forces (``evaluate``), which is why 3D
 shadowing is not the default (``shadowing=None``).
 """
 
@@ -41,7 +42,7 @@ def triangles_of(body):
     return element_triangles(body.corners, body.normals, body.areas)
 
 
-def _screened(body, evaluator, motion, leading, direction):
+def _screened(body, motion, leading, direction):
     """Screened faces per step (k, n), from the first pass's leading set."""
     from terradyn.shadowing3d import screened_3d, screened_translation_3d
 
@@ -102,7 +103,7 @@ def simulate_steps_3d(
     force, moment, area, leading, stresses = run(None)
     screened = np.zeros((k, n), dtype=bool)
     if shadowing:
-        screened = _screened(body, evaluator, motion, leading, direction)
+        screened = _screened(body, motion, leading, direction)
         if screened.any():
             force, moment, area, leading, stresses = run(screened)
     return force, moment, area, leading, screened, stresses

@@ -60,7 +60,7 @@ import numpy as np
 
 from terradyn.clipping import clip_element, corner_reach, quad_shares
 from terradyn.conventions import WALL_TOLERANCE, frame_2d
-from terradyn.forces import _first_order_table, cohesive_depth, element_stresses, vertical_scale
+from terradyn.forces import _first_order_table, cohesive_depth, element_stresses
 from terradyn.jit import compiled
 from terradyn.laws.fourier import first_order_alpha
 from terradyn.laws.rft3d import RFT3DLaw, rft3d_stress
@@ -447,6 +447,13 @@ def _states_2d(bodies, angles, positions, velocities, omegas, point, heights, ou
         body = bodies[k] if several_bodies else bodies[0]
         height = heights[k] if several_heights else heights[0]
         angle, omega = angles[k], omegas[k]
+        if (
+            _not_finite(positions[k])
+            | _not_finite(velocities[k])
+            | ((angle * 0.0 != 0.0) | (omega * 0.0 != 0.0) | (height * 0.0 != 0.0))
+        ):  # NaN in, NaN out (as the compiled Fourier path)
+            out[k] = np.nan
+            continue
         c, s = math.cos(angle), math.sin(angle)
         lx = c * point[0] - s * point[1]
         lz = s * point[0] + c * point[1]
@@ -699,9 +706,9 @@ class Evaluator:
     # -- construction ------------------------------------------------------------------
 
     def _build_3d(self, material):
-        law, cohesion, inertial, _ = medium_parameters(material, inertia=self.inertia)
+        law, _, inertial, _ = medium_parameters(material, inertia=self.inertia)
         self.law = law
-        self._extra_depth = cohesion / vertical_scale(law) if cohesion else 0.0
+        self._extra_depth = cohesive_depth(material, law=law)
         self._inertial = float(inertial)
         self.compiled = isinstance(law, RFT3DLaw)
         if self.compiled:

@@ -28,16 +28,6 @@ from terradyn.translation import translation_forces
 __all__ = ["simulate"]
 
 
-def _translation_path(body, material, direction, depths, *, shadowing, inertia, speed,
-                      moment_point, return_stresses):  # fmt: skip
-    """The binned translation path (:func:`terradyn.translation.translation_forces`),
-    either dimension."""
-    return translation_forces(
-        body, material, direction, depths, shadowing=shadowing, moment_point=moment_point,
-        inertia=inertia, speed=speed, return_stresses=return_stresses,
-    )  # fmt: skip
-
-
 def _rotations(motion):
     """(k, d, d) rotation matrices of the motion's orientations."""
     if motion.dimension == 3:
@@ -129,8 +119,9 @@ def simulate(
         corners (parallel rays: exact and cheap, as in
         :func:`terradyn.force_vs_depth`), off for other 3D motions, where the
         quasi-static leading set is used: the exact 3D
-        test of a general motion costs ``O(n m)`` per step (12.8 ms per step
-        on a 1,920-face sphere against ~0.05 ms for its forces, measured),
+        test of a general motion costs ``O(n m)`` per step (about 13 ms per
+        step on a 1,920-face sphere against about 0.07 ms for its forces,
+        ``benchmarks/bench_evaluator.py``),
         see :mod:`terradyn._stepping3d`.  True screens every 3D step; 3D
         shadowing needs triangle (or quad) corners.
     surface : FlatSurface or float, optional
@@ -215,18 +206,15 @@ def simulate(
             body.transformed(angle=float(motion.angles[0])) if d == 2
             else body.transformed(rotation=rotation)
         )  # fmt: skip
-        history = _translation_path(
+        history = translation_forces(  # the binned path
             turned, material, direction, depth, shadowing=shadowing, inertia=bool(inertia),
             speed=float(speeds[0]), moment_point=rotation @ point,
             return_stresses=return_stresses,
         )  # fmt: skip
-        screened_set = getattr(history, "screened", None)
-        if screened_set is None:
-            screened_set = np.zeros(n, dtype=bool)
         return ForceHistory(
             depth, history.force, history.moment, history.area,
-            np.broadcast_to(history.leading, (k, n)), np.broadcast_to(screened_set, (k, n)),
-            history.stresses if return_stresses else None,
+            np.broadcast_to(history.leading, (k, n)), np.broadcast_to(history.screened, (k, n)),
+            history.stresses,
         )  # fmt: skip
     if d == 3:
         force, moment, area, leading, shaded, stresses = _stepping3d.simulate_steps_3d(

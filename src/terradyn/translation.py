@@ -283,18 +283,6 @@ def translation_forces(
     )
 
 
-def _check_body(body):
-    """The body check that :mod:`terradyn.stepping` shares."""
-    if not isinstance(body, Elements):
-        raise TypeError(f"body: expected terradyn.geometry.Elements, got {type(body).__name__}")
-
-
-def _check_law(law):
-    """The 2D law check that :mod:`terradyn.stepping` shares."""
-    if not hasattr(law, "alpha"):
-        raise TypeError(f"law: expected a Material or stress law with .alpha(), got {type(law)}")
-
-
 def _describe(value):
     if isinstance(value, Elements):
         return f"a {value.dimension}D Elements"
