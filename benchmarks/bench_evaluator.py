@@ -100,6 +100,13 @@ def main():
         )
         simulate(body, law, motion)
 
+    def public_shadowed(k):  # the general 3D ray test at a rotating step (docs/threed.md)
+        k %= count
+        motion = Motion(
+            positions[k : k + 1], rotations[k], velocities[k : k + 1], omegas[k : k + 1]
+        )
+        simulate(body, law, motion, shadowing=True)
+
     def motion_only(k):
         k %= count
         Motion(positions[k : k + 1], rotations[k], velocities[k : k + 1], omegas[k : k + 1])
@@ -112,8 +119,11 @@ def main():
         warnings.simplefilter("ignore")
         rows.append(("Motion alone (1 step)", best_time(motion_only, 1000)))
         rows.append(("Motion + simulate (1 step)", best_time(public, 300)))
+        shadowed = best_time(public_shadowed, 20, repeats=3)
     for name, times in rows:
         print(f"  {name:34s} {_us(times)} per call")
+    print(f"  {'Motion + simulate, shadowing=True':34s} {_us(shadowed)} per call "
+          "(3D general ray test at a rotating step)")
     baseline = rows[-1][1]
     print(
         "  speed-up of evaluate over the public per-step path: "

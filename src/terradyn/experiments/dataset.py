@@ -16,18 +16,12 @@ from types import MappingProxyType
 
 import numpy as np
 
-from terradyn.checks import check_choice
+from terradyn.checks import check_choice, readonly
 
 __all__ = ["KINDS", "ExperimentDataset", "Trial", "grid_key"]
 
 #: the kinds of trial a manifest may name
 KINDS = ("plate", "rod-only")
-
-
-def _readonly(values, dtype=float):
-    array = np.array(values, dtype=dtype)
-    array.setflags(write=False)
-    return array
 
 
 def grid_key(attack_angle, intrusion_angle, drag_depth=None):
@@ -98,8 +92,8 @@ class Trial:
 
     def __post_init__(self):
         check_choice(self.kind, KINDS, "kind")
-        time = _readonly(self.time)
-        force = _readonly(self.force)
+        time = readonly(self.time)
+        force = readonly(self.force)
         if time.ndim != 1 or force.shape != (time.size, 2):
             raise ValueError(
                 f"force: expected shape ({time.size}, 2) matching time, got {force.shape}"
@@ -107,7 +101,7 @@ class Trial:
         object.__setattr__(self, "time", time)
         object.__setattr__(self, "force", force)
         if self.measured_depth is not None:
-            depth = _readonly(self.measured_depth)
+            depth = readonly(self.measured_depth)
             if depth.shape != time.shape:
                 raise ValueError(f"measured_depth: expected shape {time.shape}, got {depth.shape}")
             object.__setattr__(self, "measured_depth", depth)

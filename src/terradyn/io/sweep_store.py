@@ -45,7 +45,6 @@ __all__ = [
     "VERSION",
     "assemble",
     "checksum_path",
-    "chunk_done",
     "chunk_path",
     "chunk_ranges",
     "chunk_status",
@@ -349,18 +348,6 @@ def chunk_status(directory, index, start, stop, *, rows_per_shape, curve_rows_pe
         ):
             return False, f"{name} does not hold the expected rows"
     return True, None
-
-
-def chunk_done(directory, index, start, stop, *, rows_per_shape, curve_rows_per_shape=None):
-    """True if chunk ``index`` is finished on disk (see :func:`chunk_status`)."""
-    return chunk_status(
-        directory,
-        index,
-        start,
-        stop,
-        rows_per_shape=rows_per_shape,
-        curve_rows_per_shape=curve_rows_per_shape,
-    )[0]
 
 
 def store_chunk(directory, index, columns, curves=None):

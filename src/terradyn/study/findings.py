@@ -147,12 +147,6 @@ class AngleSummary:
     classes: dict = field(default_factory=dict)  # row -> class
 
 
-def _controls(table):
-    names = [n for n in table.column_names if n.startswith("control_")]
-    names.sort(key=lambda n: int(n.split("_")[1]))
-    return np.stack([column(table, n) for n in names], axis=1)
-
-
 def _rows(table, gamma_deg):
     """Rows at one value of the table's ``gamma_deg`` column [deg]."""
     return rows_at_angle(table, np.radians(gamma_deg))
