@@ -14,7 +14,8 @@ then the 200 cases on ``--workers`` processes (default 2), wall and CPU time of
 this process and its children; the ratio of the 200-case wall time to 200 x the
 single landing is the parallel efficiency.  Also: one landing with the
 li2013-generic law (a 2D law through the Treers projection, the evaluator's
-NumPy law path), to state what a 2D-law dispersion run would cost.
+compiled projected-law path, warmed up first), to state what a 2D-law
+dispersion run would cost.
 
 Run: ``PYTHONPATH=src python benchmarks/bench_landing.py [--cases 200] [--workers 2]``
 """
@@ -81,6 +82,8 @@ def main():
           f"{int(result.at_rest.sum())} at rest")  # fmt: skip
 
     generic = td.materials.get("li2013-generic")
+    land(lander, generic, velocity=[0, 0, -1.5], surface=PlaneSurface(slope=slope),
+         max_time=0.05)  # fmt: skip  (compiles the projected law's kernels)
     start = time.perf_counter()
     land(lander, generic, velocity=[0, 0, -1.5], surface=PlaneSurface(slope=slope), **options)
     projected = time.perf_counter() - start

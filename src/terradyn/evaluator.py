@@ -1273,13 +1273,30 @@ class Evaluator:
             moments = _output(moments, "out[1] (moments)", moment_shape)
         if size == 0:
             return forces, moments
+        self.evaluate_batch_unchecked(
+            positions, orientations, velocities, angular_velocities, heights, forces, moments
+        )
+        return forces, moments
+
+    def evaluate_batch_unchecked(
+        self, positions, orientations, velocities, angular_velocities, heights, forces, moments,
+    ):  # fmt: skip
+        """:meth:`evaluate_batch` without checks or conversions, into given arrays.
+
+        All arrays must be C-contiguous float64 of the documented shapes, the
+        batch size B >= 1 (and equal to the number of bodies of a batched
+        body); ``heights`` is an array of B surface heights or of one (the
+        evaluator's own is ``self.surface_height``; any one array on a
+        heightfield, where it is unused).  Nothing is checked: a wrong shape
+        gives wrong numbers or a numba typing error.  Returns None.
+        """
         if self._batch_kernel is not None:
             self._batch_kernel(
                 self._tables, orientations, positions, velocities, angular_velocities,
                 self._coefficients, self._parameters, heights, *self._kernel_surface, forces,
                 moments,
             )  # fmt: skip
-        elif d == 3:
+        elif self.dimension == 3:
             forces[:], moments[:] = self._numpy_3d(
                 orientations, positions, velocities, angular_velocities, heights
             )
@@ -1287,7 +1304,6 @@ class Evaluator:
             forces[:], moments[:] = self._numpy_2d(
                 orientations, positions, velocities, angular_velocities, heights
             )
-        return forces, moments
 
     # -- laws without a compiled table -------------------------------------------------
 

@@ -89,6 +89,8 @@ KERNEL_SOURCES = (
     "shadowing3d.py",
     "evaluator.py",
     "integrations/mujoco.py",
+    "dynamics/legs.py",
+    "dynamics/lander_kernel.py",
     "surface.py",
 )
 

@@ -55,7 +55,8 @@ from scipy.integrate import solve_ivp
 
 from terradyn import validity
 from terradyn.checks import SolverError, positive
-from terradyn.dynamics.legs import CompliantLeg, series_force
+from terradyn.dynamics.lander_kernel import body_rates, leg_kinematics, support_margin, tilt_from
+from terradyn.dynamics.legs import CompliantLeg
 from terradyn.evaluator import Evaluator
 from terradyn.geometry.plausibility import check_deceleration
 from terradyn.gravity import at_gravity, surface_gravity
@@ -152,17 +153,10 @@ class Lander:
 
 def _margin(points, centre):
     """Signed distance of ``centre`` (2,) inside the polygon of ``points`` (n, 2)
-    taken in angular order about their mean; +inf for fewer than 3 points."""
-    if len(points) < 3:
-        return np.inf
-    mean = points.mean(axis=0)
-    order = np.argsort(np.arctan2(points[:, 1] - mean[1], points[:, 0] - mean[0]))
-    p = points[order]
-    edges = np.roll(p, -1, axis=0) - p
-    lengths = np.hypot(edges[:, 0], edges[:, 1])
-    relative = centre - p
-    cross = edges[:, 0] * relative[:, 1] - edges[:, 1] * relative[:, 0]
-    return float(np.min(cross / np.where(lengths > 0, lengths, 1.0)))
+    taken in angular order about their mean; +inf for fewer than 3 points
+    (:func:`~terradyn.dynamics.lander_kernel.support_margin`)."""
+    return float(support_margin(np.ascontiguousarray(points, dtype=float), float(centre[0]),
+                                float(centre[1])))  # fmt: skip
 
 
 def symmetric_lander(*, legs=4, span, mass, footpad, leg=None, centre_height=None,
@@ -415,28 +409,28 @@ def _vector(value, name, unit):
 class _Model:
     """The right-hand side and everything derived from a state (module notes).
 
-    Written with Python floats per leg: with 3 or 4 legs NumPy's cost per
-    operation (microseconds) would be most of the right-hand side; the pads
-    go to the evaluator in one ``evaluate_batch`` call per footpad.
+    The leg kinematics and the leg and body dynamics are compiled
+    (:mod:`terradyn.dynamics.lander_kernel`); between them the pads go to the
+    evaluator in one call per footpad.  Every array a right-hand side
+    writes is allocated here, once.
     """
 
     def __init__(self, lander, medium, *, gravity, surface, inertia, probe_speed):
         self.lander, self.gravity, self.surface = lander, gravity, surface
         legs = lander.legs
         n = self.n = len(legs)
-        self.mass = lander.mass
-        self.inertia = np.array(lander.inertia)
+        self.mass = float(lander.mass)
+        self.inertia = np.ascontiguousarray(lander.inertia, dtype=float)
         self.inverse_inertia = np.linalg.inv(self.inertia)
-        self.inertia_rows = self.inertia.tolist()
-        self.inverse_rows = self.inverse_inertia.tolist()
-        self.attachments = lander.attachments.tolist()
-        self.axes = lander.axes.tolist()
-        self.lengths = lander.lengths.tolist()
-        inf = float("inf")
-        self.stiffness = [inf if leg.rigid else leg.stiffness for leg in legs]
-        self.damping = [leg.damping for leg in legs]
-        self.crush_force = [inf if leg.crush_force is None else leg.crush_force for leg in legs]
-        self.stroke = [leg.stroke for leg in legs]
+        self.attachments = np.ascontiguousarray(lander.attachments, dtype=float)
+        self.axes = np.ascontiguousarray(lander.axes, dtype=float)
+        self.lengths = np.ascontiguousarray(lander.lengths, dtype=float)
+        self.stiffness = np.array([math.inf if leg.rigid else leg.stiffness for leg in legs])
+        self.damping = np.array([float(leg.damping) for leg in legs])
+        self.crush_force = np.array(
+            [math.inf if leg.crush_force is None else leg.crush_force for leg in legs]
+        )
+        self.stroke = np.array([float(leg.stroke) for leg in legs])
         self.rotational = float(sum(leg.rotational_stiffness for leg in legs))
         self.compliant = np.array([not leg.rigid for leg in legs])
         self.lowest = np.array([float(leg.footpad.lowest_height()) for leg in legs])
@@ -449,20 +443,30 @@ class _Model:
         self.level = is_level(surface)
         self.constant_normal = self.level or isinstance(surface, PlaneSurface)
         normal = np.array([0.0, 0.0, 1.0]) if self.level else surface.normal(np.zeros((1, 2)))[0]
-        self.normal = tuple(normal.tolist())
+        self.normal = np.ascontiguousarray(normal, dtype=float)
+        # a level surface has one height everywhere (one per pad is passed); the
+        # evaluators of the other surfaces read the height above each element
+        level_height = float(np.ravel(surface.height_at(np.zeros((1, 2))))[0])
         self.groups = []
         for pad, indices in groups.values():
             count = len(indices)
+            evaluator = Evaluator(pad, medium, inertia=inertia,
+                                  surface=None if self.level else surface)  # fmt: skip
+            heights = np.full(count if self.level else 1,
+                              level_height if self.level else evaluator.surface_height)  # fmt: skip
             self.groups.append((
-                Evaluator(pad, medium, inertia=inertia, surface=None if self.level else surface),
-                np.array(indices), np.broadcast_to(_lying(normal), (count, 3, 3)).copy(),
-                np.zeros((count, 3)), (np.empty((count, 3)), np.empty((count, 3))),
+                evaluator, np.array(indices),
+                np.ascontiguousarray(np.broadcast_to(_lying(normal), (count, 3, 3))),
+                np.zeros((count, 3)), heights, np.empty((count, 3)), np.empty((count, 3)),
             ))  # fmt: skip
         self.single = len(self.groups) == 1
-        self.probe_speed = probe_speed
+        self.probe_speed = float(probe_speed)
         self.span = float(np.max(np.linalg.norm(lander.joints, axis=1)))
-        self._pads = np.empty((n, 3))
-        self._probes = np.empty((n, 3))
+        self._matrix, self._omega = np.empty((3, 3)), np.empty(3)
+        self._relative, self._pads = np.empty((n, 3)), np.empty((n, 3))
+        self._axes, self._velocities = np.empty((n, 3)), np.empty((n, 3))
+        self._probes, self._approaches, self._signs = np.empty((n, 3)), np.empty(n), np.empty(n)
+        self._forces, self._grounds, self._axials = np.empty((n, 3)), np.empty((n, 3)), np.empty(n)
 
     def normals(self, horizontal):
         """Unit upward normals of the surface at horizontal points (m, 2)."""
@@ -474,149 +478,57 @@ class _Model:
         return np.asarray(self.surface.height_at(pads[:, :2]), dtype=float).reshape(-1)
 
     def kinematics(self, y):
-        """Attitude matrix (rows), world angular velocity, and per leg: pad joint
-        relative to the centre of mass, pad, world axis, rigid-point velocity
-        (lists of 3 floats)."""
-        n = self.n
-        values = y.tolist()
-        cx, cy, cz, vx, vy, vz, w, x, yy, z, p, q, r = values[:13]
-        scale = 1.0 / math.sqrt(w * w + x * x + yy * yy + z * z)
-        w, x, yy, z = w * scale, x * scale, yy * scale, z * scale
-        m00, m01, m02 = 1 - 2 * (yy * yy + z * z), 2 * (x * yy - w * z), 2 * (x * z + w * yy)
-        m10, m11, m12 = 2 * (x * yy + w * z), 1 - 2 * (x * x + z * z), 2 * (yy * z - w * x)
-        m20, m21, m22 = 2 * (x * z - w * yy), 2 * (yy * z + w * x), 1 - 2 * (x * x + yy * yy)
-        ox = m00 * p + m01 * q + m02 * r
-        oy = m10 * p + m11 * q + m12 * r
-        oz = m20 * p + m21 * q + m22 * r
-        legs = []
-        for i in range(n):
-            length = self.lengths[i] - values[13 + i] - values[13 + n + i]
-            ax, ay, az = self.axes[i]
-            bx, by, bz = self.attachments[i]
-            bx, by, bz = bx + length * ax, by + length * ay, bz + length * az
-            rx = m00 * bx + m01 * by + m02 * bz
-            ry = m10 * bx + m11 * by + m12 * bz
-            rz = m20 * bx + m21 * by + m22 * bz
-            wx = m00 * ax + m01 * ay + m02 * az
-            wy = m10 * ax + m11 * ay + m12 * az
-            wz = m20 * ax + m21 * ay + m22 * az
-            ux = vx + oy * rz - oz * ry
-            uy = vy + oz * rx - ox * rz
-            uz = vz + ox * ry - oy * rx
-            legs.append(((rx, ry, rz), (cx + rx, cy + ry, cz + rz), (wx, wy, wz), (ux, uy, uz)))
-        matrix = ((m00, m01, m02), (m10, m11, m12), (m20, m21, m22))
-        return values, matrix, (ox, oy, oz), legs
+        """:func:`~terradyn.dynamics.lander_kernel.leg_kinematics` of a state into
+        the model's arrays (overwritten by the next call)."""
+        leg_kinematics(
+            y, self.lengths, self.axes, self.attachments, self.stiffness, self.damping,
+            self.probe_speed, self._matrix, self._omega, self._relative, self._pads, self._axes,
+            self._velocities, self._probes, self._approaches, self._signs,
+        )  # fmt: skip
 
     def pads(self, y):
-        """Pad joints (n, 3) [m]."""
-        return np.array([leg[1] for leg in self.kinematics(y)[3]])
+        """Pad joints (n, 3) [m] (a new array)."""
+        self.kinematics(y)
+        return self._pads.copy()
 
     def depths(self, y):
         pads = self.pads(y)
         return self.heights(pads) - (pads[:, 2] + self.lowest)
 
     def step(self, y, *, record=False):
-        """The derivative of a state; with ``record`` also (ground forces (n, 3),
-        axial forces (n,), pads (n, 3), attitude (3, 3))."""
-        n = self.n
-        values, matrix, _, legs = self.kinematics(y)
-        pads, probes = self._pads, self._probes
-        trials = []
-        for i, (_, pad, axis, velocity) in enumerate(legs):
-            ux, uy, uz = velocity
-            wx, wy, wz = axis
-            approach = ux * wx + uy * wy + uz * wz
-            pads[i] = pad
-            if self.stiffness[i] == float("inf"):
-                probes[i] = velocity
-                trials.append((approach, 1.0))
-                continue
-            trial = self.stiffness[i] * values[13 + i] + self.damping[i] * approach
-            sign = 1.0 if trial >= 0.0 else -1.0
-            along = sign * max(abs(approach), self.probe_speed) - approach
-            probes[i] = (ux + along * wx, uy + along * wy, uz + along * wz)
-            trials.append((approach, sign))
-        heights = self.heights(pads) if self.level else None
+        """The derivative of a state (a new array); with ``record`` also (ground
+        forces (n, 3), axial forces (n,), pads (n, 3), attitude (3, 3))."""
+        y = np.ascontiguousarray(y, dtype=float)
+        self.kinematics(y)
+        pads, probes, forces = self._pads, self._probes, self._forces
         if not self.constant_normal:  # a heightfield: each pad on its local normal
             lying = _lying_batch(self.normals(pads[:, :2]))
         if self.single:
-            evaluator, _, orientations, still, out = self.groups[0]
+            evaluator, _, orientations, still, heights, _, moments = self.groups[0]
             if not self.constant_normal:
                 orientations = lying
-            forces = evaluator.evaluate_batch(pads, orientations, probes, still,
-                                              surface_heights=heights, out=out)[0]  # fmt: skip
+            evaluator.evaluate_batch_unchecked(pads, orientations, probes, still, heights,
+                                               forces, moments)  # fmt: skip
         else:
-            forces = np.empty((n, 3))
-            for evaluator, indices, orientations, still, out in self.groups:
+            for evaluator, indices, orientations, still, heights, part, moments in self.groups:
                 if not self.constant_normal:
-                    orientations = lying[indices]
-                forces[indices] = evaluator.evaluate_batch(
-                    pads[indices], orientations, probes[indices], still,
-                    surface_heights=None if heights is None else heights[indices], out=out,
-                )[0]  # fmt: skip
-        forces = forces.tolist()
-        fx = fy = fz = mx = my = mz = 0.0
-        soil = damper = crush = 0.0
-        rates = [0.0] * (2 * n)
-        grounds, axials = [], []
-        for i, (relative, _, axis, velocity) in enumerate(legs):
-            gx, gy, gz = forces[i]
-            wx, wy, wz = axis
-            approach, sign = trials[i]
-            axial = -(gx * wx + gy * wy + gz * wz)  # soil force along the leg, push positive
-            resisted = max(sign * axial, 0.0)
-            force, spring_rate, crush_rate, pad_rate = series_force(
-                self.stiffness[i], self.damping[i], self.crush_force[i], values[13 + i],
-                values[13 + n + i], self.stroke[i], approach, resisted, resisted, axial,
-            )  # fmt: skip
-            capacity = axial if self.stiffness[i] == float("inf") else sign * resisted
-            scale = force / capacity if capacity != 0.0 else 0.0
-            gx, gy, gz = gx * scale, gy * scale, gz * scale
-            rx, ry, rz = relative
-            fx, fy, fz = fx + gx, fy + gy, fz + gz
-            mx += ry * gz - rz * gy
-            my += rz * gx - rx * gz
-            mz += rx * gy - ry * gx
-            ux, uy, uz = velocity
-            slide = pad_rate - approach  # pad velocity = rigid-point velocity + slide * axis
-            soil -= gx * (ux + slide * wx) + gy * (uy + slide * wy) + gz * (uz + slide * wz)
-            if self.stiffness[i] != float("inf"):
-                damper += self.damping[i] * spring_rate * spring_rate
-            if crush_rate != 0.0:
-                crush += self.crush_force[i] * crush_rate
-            rates[i], rates[n + i] = spring_rate, crush_rate
-            if record:
-                grounds.append((gx, gy, gz))
-                axials.append(force)
-        (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = matrix
-        if self.rotational:
-            tilt, (jx, jy, jz) = _tilt(m02, m12, m22, self.normal)
-            torque = self.rotational * tilt
-            mx, my, mz = mx + torque * jx, my + torque * jy, mz + torque * jz
-        fz -= self.mass * self.gravity
-        # body-axis moment, Euler's equations
-        bx = m00 * mx + m10 * my + m20 * mz
-        by = m01 * mx + m11 * my + m21 * mz
-        bz = m02 * mx + m12 * my + m22 * mz
-        p, q, r = values[10:13]
-        (i00, i01, i02), (i10, i11, i12), (i20, i21, i22) = self.inertia_rows
-        hx = i00 * p + i01 * q + i02 * r
-        hy = i10 * p + i11 * q + i12 * r
-        hz = i20 * p + i21 * q + i22 * r
-        ex, ey, ez = bx - (q * hz - r * hy), by - (r * hx - p * hz), bz - (p * hy - q * hx)
-        (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = self.inverse_rows
-        w, x, yy, z = values[6:10]
-        mass = self.mass
-        derivative = np.array([
-            values[3], values[4], values[5], fx / mass, fy / mass, fz / mass,
-            0.5 * (-x * p - yy * q - z * r), 0.5 * (w * p + yy * r - z * q),
-            0.5 * (w * q + z * p - x * r), 0.5 * (w * r + x * q - yy * p),
-            j00 * ex + j01 * ey + j02 * ez, j10 * ex + j11 * ey + j12 * ez,
-            j20 * ex + j21 * ey + j22 * ez, *rates, soil, damper, crush,
-        ])  # fmt: skip
+                    orientations = np.ascontiguousarray(lying[indices])
+                evaluator.evaluate_batch_unchecked(
+                    np.ascontiguousarray(pads[indices]), orientations,
+                    np.ascontiguousarray(probes[indices]), still, heights, part, moments,
+                )  # fmt: skip
+                forces[indices] = part
+        derivative = np.empty(16 + 2 * self.n)
+        body_rates(
+            y, forces, self._relative, self._axes, self._velocities, self._approaches,
+            self._signs, self._matrix, self.stiffness, self.damping, self.crush_force,
+            self.stroke, self.mass, self.gravity, self.inertia, self.inverse_inertia,
+            self.rotational, self.normal, derivative, self._grounds, self._axials,
+        )  # fmt: skip
         if not record:
             return derivative
-        return derivative, np.array(grounds), np.array(axials), pads.copy(), np.array(matrix)
+        return (derivative, self._grounds.copy(), self._axials.copy(), pads.copy(),
+                self._matrix.copy())  # fmt: skip
 
     def rhs(self, t, y):
         derivative = self.step(y)
@@ -629,7 +541,7 @@ class _Model:
         omega_body = y[10:13]
         kinetic = 0.5 * self.mass * y[3:6] @ y[3:6] + 0.5 * omega_body @ self.inertia @ omega_body
         s = y[13:13 + self.n]
-        stiffness = np.where(self.compliant, np.array(self.stiffness), 0.0)
+        stiffness = np.where(self.compliant, self.stiffness, 0.0)
         springs = 0.5 * float(np.sum(stiffness * s**2))
         matrix = _matrix(y[6:10])
         tilt, _ = _tilt(matrix[0, 2], matrix[1, 2], matrix[2, 2], self.normal)
@@ -641,13 +553,9 @@ def _tilt(x, y, z, reference=(0.0, 0.0, 1.0)):
     """Angle [rad] of the body's vertical axis (world components x, y, z) from a
     unit ``reference`` direction (default the world vertical), and the unit
     axis about which a positive moment turns it back."""
-    nx, ny, nz = reference
-    cx, cy, cz = y * nz - z * ny, z * nx - x * nz, x * ny - y * nx  # vertical x reference
-    size = math.sqrt(cx * cx + cy * cy + cz * cz)
-    tilt = math.atan2(size, x * nx + y * ny + z * nz)
-    if size == 0.0:
-        return tilt, (0.0, 0.0, 0.0)
-    return tilt, (cx / size, cy / size, cz / size)
+    angle, ax, ay, az = tilt_from(float(x), float(y), float(z), float(reference[0]),
+                                  float(reference[1]), float(reference[2]))  # fmt: skip
+    return angle, (ax, ay, az)
 
 
 def _lying(normal):
@@ -813,8 +721,8 @@ def land(lander, material, *, velocity, attitude=None, angular_velocity=None, po
         events share one computation per state)."""
         key = y.tobytes()
         if cache.get("key") != key:
-            _, matrix, omega, legs = model.kinematics(y)
-            pads = np.array([leg[1] for leg in legs])
+            model.kinematics(y)
+            matrix, omega, pads = model._matrix.copy(), model._omega.copy(), model._pads.copy()
             cache.update(key=key, matrix=matrix, omega=omega, pads=pads,
                          depths=model.heights(pads) - (pads[:, 2] + model.lowest))  # fmt: skip
         return cache
@@ -846,7 +754,7 @@ def land(lander, material, *, velocity, attitude=None, angular_velocity=None, po
 
     def tilt_event(t, y):
         matrix = derived(t, y)["matrix"]
-        return _tilt(matrix[0][2], matrix[1][2], matrix[2][2])[0] - tip_angle
+        return _tilt(matrix[0, 2], matrix[1, 2], matrix[2, 2])[0] - tip_angle
 
     tilt_event.terminal, tilt_event.direction = True, 1.0
     events.append(tilt_event)

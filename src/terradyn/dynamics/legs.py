@@ -69,10 +69,12 @@ each of them (``Landing.energy``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from terradyn.checks import positive
 from terradyn.geometry.elements import Elements
+from terradyn.jit import compiled
 
 __all__ = ["CRUSH_BAND", "CompliantLeg", "series_force"]
 
@@ -160,11 +162,12 @@ class CompliantLeg:
         return self.stiffness is None
 
 
+@compiled
 def series_force(stiffness, damping, crush_force, compression, crushed, stroke, approach,
                  penetration_yield, extraction_yield, rigid_force):  # fmt: skip
-    """The series rule of the module notes for one leg (Python floats: it runs
-    in the integrator's right-hand side, where NumPy's per-call cost of a few
-    microseconds per operation would dominate).
+    """The series rule of the module notes for one leg (compiled,
+    :mod:`terradyn.jit`: it runs in the integrator's compiled right-hand side,
+    :mod:`terradyn.dynamics.lander_kernel`; from Python it takes floats).
 
     Parameters
     ----------
@@ -202,7 +205,7 @@ def series_force(stiffness, damping, crush_force, compression, crushed, stroke, 
     (500.0, 4.0, 0.0, 6.0)
     """
     can_crush = crushed < stroke
-    if stiffness == float("inf"):  # rigid: the pad moves with the body, or the stroke crushes
+    if stiffness == math.inf:  # rigid: the pad moves with the body, or the stroke crushes
         if can_crush and approach > 0.0 and rigid_force >= crush_force:
             return crush_force, 0.0, approach, 0.0
         return rigid_force, 0.0, 0.0, approach
@@ -216,7 +219,7 @@ def series_force(stiffness, damping, crush_force, compression, crushed, stroke, 
         # sliding on a slope changes it), and a hard switch would flip the yielding
         # element at every step
         share, limit = 0.0, penetration_yield
-        if can_crush and crush_force != float("inf"):
+        if can_crush and crush_force != math.inf:
             share = min(1.0, max(0.0, (penetration_yield - crush_force * (1.0 - CRUSH_BAND))
                                  / (2.0 * CRUSH_BAND * crush_force)))  # fmt: skip
             limit = share * crush_force + (1.0 - share) * min(penetration_yield, crush_force)
