@@ -86,7 +86,7 @@ from terradyn.laws.projection import ProjectedLaw
 from terradyn.laws.rft3d import RFT3DLaw, rft3d_stress
 from terradyn.material import Material
 from terradyn.medium import medium_parameters
-from terradyn.surface import as_surface, kernel_terrain, terrain_height
+from terradyn.surface import as_surface, is_level, kernel_terrain, terrain_height
 
 __all__ = ["Evaluator"]
 
@@ -202,20 +202,26 @@ def _rft3d_pose(
     notes), tested cheapest first (submerged, then leading).  ``parameters`` =
     (surface friction or -1, closed, extra depth [m], lambda rho [kg/m^3],
     rest speed [m/s], moment point (3) [m], the lateral coefficient alpha_y
-    of a projected law [N/m^3] or 0): one array, so that a call unboxes few
-    arguments.  The law is 3D-RFT of ``coefficients`` (3, 20) when ``table`` is
-    None, else the projected Fourier law of harmonic ``table`` (2, i, j)
-    (:func:`_projected_stress`; ``coefficients`` unused): numba compiles the
-    branch of the one law only, as for the surface.  The surface is ``height``
-    [m] with ``terrain`` and ``grid``
-    (:func:`terradyn.surface.kernel_terrain`): for a level surface both are
-    None and numba compiles the branch of a single height only (it prunes
-    ``is None`` branches on argument types); a plane (``grid`` None) or
-    heightfield gives each centre and corner the height above it
+    of a projected law [N/m^3] or 0, 1 for a level surface else 0): one
+    array, so that a call unboxes few arguments.  The law is 3D-RFT of
+    ``coefficients`` (3, 20) when ``table`` is empty (:data:`_NO_TABLE`),
+    else the projected Fourier law of harmonic ``table`` (2, i, j)
+    (:func:`_projected_stress`; ``coefficients`` unused).  The surface is
+    ``height`` [m] with ``terrain`` and ``grid``
+    (:func:`terradyn.surface.kernel_terrain`): a level surface takes the
+    branch of a single height; a plane (``grid`` None) or heightfield
+    gives each centre and corner the height above it
     (:func:`terradyn.surface.terrain_height`) and scales the corner reach by
-    ``terrain[6]``.  The element loop is written out in this one function: the
-    same loop through helpers returning the element state was 30 % slower
-    (measured).
+    ``terrain[6]``.  Law and level surface are run-time branches on values
+    that do not change along the loop, the grid a compile-time one (numba
+    prunes ``is None`` branches on argument types): two machine codes (with
+    and without a grid) serve every law and surface, where compile-time
+    branches for each made numba compile this function 22 times in the test
+    suite (about 4 s each on a fresh install); the run-time branches cost
+    nothing measurable (``benchmarks/bench_evaluator.py``), a run-time grid
+    branch made the plane 1.7 times slower.  The element loop is written out in this
+    one function: the same loop through helpers returning the element state
+    was 30 % slower (measured).
 
     With ``record`` (the steps of :func:`terradyn.simulate`) every element is
     visited: ``leading`` (n,) receives the leading set, ``stresses`` (n, 3)
@@ -226,7 +232,8 @@ def _rft3d_pose(
     """
     friction, closed = parameters[0], parameters[1] != 0.0
     extra_depth, inertia, rest_speed = parameters[2], parameters[3], parameters[4]
-    lateral = parameters[8]
+    lateral, level = parameters[8], parameters[9] != 0.0
+    projected = table.shape[0] > 0
     if (
         _not_finite(m)
         | _not_finite(position)
@@ -254,7 +261,7 @@ def _rft3d_pose(
         cx, cy, cz = body[i, 0], body[i, 1], body[i, 2]
         oz = m20 * cx + m21 * cy + m22 * cz
         a = body[i, 6]
-        if terrain is None:  # a level surface (a compile-time branch: module notes)
+        if level:  # a level surface: one height (a run-time branch: kernel notes)
             depth = height - (oz + pz)
             reach = body[i, 7]
         else:
@@ -268,7 +275,7 @@ def _rft3d_pose(
         elif depth <= -reach:  # every corner above
             fraction = 0.0
             depth = 0.0
-        elif terrain is None:  # crossing the surface: its submerged part (terradyn.clipping)
+        elif level:  # crossing the surface: its submerged part (terradyn.clipping)
             depth, fraction = clip_element(
                 int(body[i, 8]), body[i, 9], depth,
                 height - (m20 * body[i, 10] + m21 * body[i, 11] + m22 * body[i, 12] + pz),
@@ -311,12 +318,12 @@ def _rft3d_pose(
         speed = math.sqrt(speed2)
         inverse = 1.0 / speed
         ux, uy, uz = vx * inverse, vy * inverse, vz * inverse
-        if table is None:  # 3D-RFT (a compile-time branch, as the surface's)
+        if not projected:  # 3D-RFT (a run-time branch, as the surface's)
             sx, sy, sz = rft3d_stress(nx, ny, nz, ux, uy, uz, coefficients, friction)
         else:  # a projected Fourier law
             sx, sy, sz = _projected_stress(nx, ny, nz, ux, uy, uz, table, lateral)
         if not closed and dot * dot <= _TOLERANCE2 * speed2:  # edge-on: both sides
-            if table is None:
+            if not projected:
                 tx, ty, tz = rft3d_stress(-nx, -ny, -nz, ux, uy, uz, coefficients, friction)
             else:
                 tx, ty, tz = _projected_stress(-nx, -ny, -nz, ux, uy, uz, table, lateral)
@@ -393,133 +400,18 @@ def _pose_steps(
         )  # fmt: skip
 
 
-# The entries called from Python.  3D-RFT: ``coefficients`` (3, 20), no table.
-# A projected Fourier law: its harmonic table (2, i, j) in the place of the
-# coefficients (so that the evaluator's calls are the same), and numba compiles
-# these entries only when such a law is used.  The level entries take no surface
-# arguments (their unboxing measured 0.7 us per call).
+# The entries called from Python are _pose_single, _pose_batch and _pose_steps (3D:
+# every law and surface, one machine code each) and the _fourier2d_ entries (2D).
 
-
-@compiled
-def _rft3d_single(
-    body, m, position, velocity, omega, coefficients, parameters, height, terrain, grid, force,
-    moment,
-):  # fmt: skip
-    """:func:`_pose_single` of 3D-RFT."""
-    _pose_single(
-        body, m, position, velocity, omega, coefficients, None, parameters, height, terrain,
-        grid, force, moment,
-    )  # fmt: skip
-
-
-@compiled
-def _rft3d_single_level(
-    body, m, position, velocity, omega, coefficients, parameters, height, force, moment
-):
-    """:func:`_rft3d_single` on a level surface."""
-    _pose_single(
-        body, m, position, velocity, omega, coefficients, None, parameters, height, None, None,
-        force, moment,
-    )  # fmt: skip
-
-
-@compiled
-def _rft3d_batch(
-    bodies, matrices, positions, velocities, omegas, coefficients, parameters, heights, terrain,
-    grid, forces, moments,
-):  # fmt: skip
-    """:func:`_pose_batch` of 3D-RFT."""
-    _pose_batch(
-        bodies, matrices, positions, velocities, omegas, coefficients, None, parameters,
-        heights, terrain, grid, forces, moments,
-    )  # fmt: skip
-
-
-@compiled
-def _rft3d_batch_level(
-    bodies, matrices, positions, velocities, omegas, coefficients, parameters, heights, forces,
-    moments,
-):  # fmt: skip
-    """:func:`_rft3d_batch` on a level surface."""
-    _pose_batch(
-        bodies, matrices, positions, velocities, omegas, coefficients, None, parameters,
-        heights, None, None, forces, moments,
-    )  # fmt: skip
-
-
-@compiled
-def _rft3d_steps(
-    body, matrices, positions, velocities, omegas, coefficients, parameters, height, terrain,
-    grid, screened, forces, moments, area, leading, stresses,
-):  # fmt: skip
-    """:func:`_pose_steps` of 3D-RFT."""
-    _pose_steps(
-        body, matrices, positions, velocities, omegas, coefficients, None, parameters, height,
-        terrain, grid, screened, forces, moments, area, leading, stresses,
-    )  # fmt: skip
-
-
-@compiled
-def _projected_single(
-    body, m, position, velocity, omega, table, parameters, height, terrain, grid, force, moment,
-):  # fmt: skip
-    """:func:`_pose_single` of a projected Fourier law."""
-    _pose_single(
-        body, m, position, velocity, omega, table[0], table, parameters, height, terrain, grid,
-        force, moment,
-    )  # fmt: skip
-
-
-@compiled
-def _projected_single_level(
-    body, m, position, velocity, omega, table, parameters, height, force, moment
-):
-    """:func:`_projected_single` on a level surface."""
-    _pose_single(
-        body, m, position, velocity, omega, table[0], table, parameters, height, None, None,
-        force, moment,
-    )  # fmt: skip
-
-
-@compiled
-def _projected_batch(
-    bodies, matrices, positions, velocities, omegas, table, parameters, heights, terrain, grid,
-    forces, moments,
-):  # fmt: skip
-    """:func:`_pose_batch` of a projected Fourier law."""
-    _pose_batch(
-        bodies, matrices, positions, velocities, omegas, table[0], table, parameters, heights,
-        terrain, grid, forces, moments,
-    )  # fmt: skip
-
-
-@compiled
-def _projected_batch_level(
-    bodies, matrices, positions, velocities, omegas, table, parameters, heights, forces,
-    moments,
-):  # fmt: skip
-    """:func:`_projected_batch` on a level surface."""
-    _pose_batch(
-        bodies, matrices, positions, velocities, omegas, table[0], table, parameters, heights,
-        None, None, forces, moments,
-    )  # fmt: skip
-
-
-@compiled
-def _projected_steps(
-    body, matrices, positions, velocities, omegas, table, parameters, height, terrain, grid,
-    screened, forces, moments, area, leading, stresses,
-):  # fmt: skip
-    """:func:`_pose_steps` of a projected Fourier law."""
-    _pose_steps(
-        body, matrices, positions, velocities, omegas, table[0], table, parameters, height,
-        terrain, grid, screened, forces, moments, area, leading, stresses,
-    )  # fmt: skip
+#: the harmonic table of a law without one (3D-RFT), for the kernels
+_NO_TABLE = np.zeros((0, 1, 1))
+_NO_TABLE.setflags(write=False)
 
 
 @compiled
 def _states_3d(
-    bodies, matrices, positions, velocities, omegas, point, closed, heights, terrain, grid, out,
+    bodies, matrices, positions, velocities, omegas, point, closed, level, heights, terrain, grid,
+    out,
 ):  # fmt: skip
     """Element states of every pose for the NumPy law path, into ``out``
     (B, n, 16): offset from the moment point (3), facing normal (3),
@@ -558,7 +450,7 @@ def _states_3d(
             vz = v[2] + (w[0] * oy - w[1] * ox)
             dot = nx * vx + ny * vy + nz * vz
             speed2 = vx * vx + vy * vy + vz * vz
-            if terrain is None:
+            if level:
                 depth = height - (oz + p[2])
                 reach = body[i, 7]
             else:
@@ -571,7 +463,7 @@ def _states_3d(
                 fraction = 1.0
             elif depth <= -reach:
                 depth, fraction = 0.0, 0.0
-            elif terrain is not None:
+            elif not level:
                 depth, fraction = clip_element(
                     int(body[i, 8]), body[i, 9], depth,
                     _point_depth(body, i, 10, m, p, height, terrain, grid),
@@ -834,19 +726,11 @@ def _body_tables(body):
     return np.ascontiguousarray(table), dimension, closed
 
 
-def _rft3d_kernels():
-    """The 3D-RFT entries (single, batch, single level, batch level, steps),
-    looked up now: after the first compilation the module holds dispatchers
-    in place of the proxies (:mod:`terradyn.jit`), one call layer fewer."""
-    return _rft3d_single, _rft3d_batch, _rft3d_single_level, _rft3d_batch_level, _rft3d_steps
-
-
-def _projected_kernels():
-    """The entries of a projected Fourier law (see :func:`_rft3d_kernels`)."""
-    return (
-        _projected_single, _projected_batch, _projected_single_level, _projected_batch_level,
-        _projected_steps,
-    )  # fmt: skip
+def _kernels_3d():
+    """The 3D entries (single, batch, steps), looked up now: after the first
+    compilation the module holds dispatchers in place of the proxies
+    (:mod:`terradyn.jit`), one call layer fewer."""
+    return _pose_single, _pose_batch, _pose_steps
 
 
 def _projected_table(law):
@@ -958,22 +842,23 @@ class Evaluator:
         self, body, material, *, surface=None, inertia=False, moment_point=None, rest_speed=0.0,
     ):  # fmt: skip
         tables, dimension, closed = _body_tables(body)
+        # read-only, so that every entry passes the kernels one array type (one
+        # machine code: terradyn.jit)
+        tables.setflags(write=False)
         self._tables = tables
         self._table = tables[0]  # the single body's (n, columns) table
         self.dimension = dimension
         self.closed = closed
         self.surface = as_surface(surface)
         self.surface_height, self._terrain, self._grid = kernel_terrain(self.surface)
-        self._level = self._terrain is None
+        self._level = is_level(self.surface)
         if dimension == 2 and not self._level:
             raise ValueError(
                 f"surface: the 2D evaluator takes a level surface (FlatSurface or a height "
                 f"[m]), got {type(self.surface).__name__}"
             )
-        # the surface arguments after the height: of the steps and NumPy-law kernels, and
-        # of the single and batch kernels (none for level surfaces and in 2D)
-        self._surface_args = (self._terrain, self._grid)
-        self._kernel_surface = () if self._level else self._surface_args
+        # the kernel arguments after the height: the surface in 3D, none in 2D
+        self._surface_args = (self._terrain, self._grid) if dimension == 3 else ()
         self.rest_speed = _finite_number(rest_speed, "rest_speed", "[m/s]", minimum=0.0)
         self._heights = np.array([self.surface_height])
         if moment_point is None:
@@ -1013,21 +898,17 @@ class Evaluator:
         if self.compiled:
             if table is None:
                 friction = -1.0 if law.surface_friction is None else law.surface_friction
-                self._coefficients = np.ascontiguousarray(law.scaled_coefficients)
-                lateral, kernels = 0.0, _rft3d_kernels()
-            else:  # the harmonic table in the place of the coefficients (kernel notes)
-                friction, self._coefficients = -1.0, table
-                lateral, kernels = law.lateral, _projected_kernels()
+                coefficients, lateral = np.ascontiguousarray(law.scaled_coefficients), 0.0
+                table = _NO_TABLE
+            else:  # a projected Fourier law: its harmonic table (kernel notes)
+                friction, coefficients, lateral = -1.0, np.ascontiguousarray(table[0]), law.lateral
             self._parameters = np.array(
                 [friction, float(self.closed), self._extra_depth, self._inertial, self.rest_speed,
-                 *self.moment_point, lateral]
+                 *self.moment_point, lateral, float(self._level)]
             )  # fmt: skip
-            # the kernels without surface arguments on a level surface
-            single, batch, single_level, batch_level, self._steps_kernel = kernels
-            if self._level:
-                self._single_kernel, self._batch_kernel = single_level, batch_level
-            else:
-                self._single_kernel, self._batch_kernel = single, batch
+            # the kernel arguments between the angular velocity and the height
+            self._law_args = (coefficients, table, self._parameters)
+            self._single_kernel, self._batch_kernel, self._steps_kernel = _kernels_3d()
 
     def _build_2d(self, material):
         if self.inertia:
@@ -1046,6 +927,7 @@ class Evaluator:
             self._parameters = np.array(
                 [float(self.closed), self._offset, self.rest_speed, *self.moment_point]
             )
+            self._law_args = (self._coefficients, self._parameters)
             self._single_kernel, self._batch_kernel = _fourier2d_single, _fourier2d_batch
 
     # -- properties --------------------------------------------------------------------
@@ -1127,17 +1009,10 @@ class Evaluator:
                 position, orientation, velocity, angular_velocity, force, moment
             )
         else:  # the call of evaluate_unchecked, written out: one Python call fewer
-            if self._level:
-                kernel(
-                    self._table, orientation, position, velocity, angular_velocity,
-                    self._coefficients, self._parameters, self.surface_height, force, moment,
-                )  # fmt: skip
-            else:
-                kernel(
-                    self._table, orientation, position, velocity, angular_velocity,
-                    self._coefficients, self._parameters, self.surface_height, self._terrain,
-                    self._grid, force, moment,
-                )  # fmt: skip
+            kernel(
+                self._table, orientation, position, velocity, angular_velocity, *self._law_args,
+                self.surface_height, *self._surface_args, force, moment,
+            )  # fmt: skip
         if scalar:
             return force, float(moment[0])
         return (force, moment) if out is None else out
@@ -1166,17 +1041,10 @@ class Evaluator:
         """
         kernel = self._single_kernel
         if kernel is not None:
-            if self._level:
-                kernel(
-                    self._table, orientation, position, velocity, angular_velocity,
-                    self._coefficients, self._parameters, self.surface_height, force, moment,
-                )  # fmt: skip
-            else:
-                kernel(
-                    self._table, orientation, position, velocity, angular_velocity,
-                    self._coefficients, self._parameters, self.surface_height, self._terrain,
-                    self._grid, force, moment,
-                )  # fmt: skip
+            kernel(
+                self._table, orientation, position, velocity, angular_velocity, *self._law_args,
+                self.surface_height, *self._surface_args, force, moment,
+            )  # fmt: skip
             return
         if self.dimension == 3:
             forces, moments = self._numpy_3d(
@@ -1293,8 +1161,7 @@ class Evaluator:
         if self._batch_kernel is not None:
             self._batch_kernel(
                 self._tables, orientations, positions, velocities, angular_velocities,
-                self._coefficients, self._parameters, heights, *self._kernel_surface, forces,
-                moments,
+                *self._law_args, heights, *self._surface_args, forces, moments,
             )  # fmt: skip
         elif self.dimension == 3:
             forces[:], moments[:] = self._numpy_3d(
@@ -1317,7 +1184,7 @@ class Evaluator:
         states = np.empty((size, n, 16))
         _states_3d(
             self._tables, matrices, positions, velocities, omegas, self.moment_point,
-            self.closed, heights, *self._surface_args, states,
+            self.closed, self._level, heights, *self._surface_args, states,
         )  # fmt: skip
         carries = states[..., 12] != 0.0  # NaN rows (non-finite poses) included
         if records is not None:
@@ -1377,8 +1244,8 @@ class Evaluator:
         if self.compiled:
             area, leading = np.empty(k), np.zeros((k, n), dtype=bool)
             self._steps_kernel(
-                self._table, matrices, positions, velocities, omegas, self._coefficients,
-                self._parameters, self.surface_height, *self._surface_args,
+                self._table, matrices, positions, velocities, omegas, *self._law_args,
+                self.surface_height, *self._surface_args,
                 np.zeros((0, 0), dtype=bool) if screened is None else screened,
                 force, moment, area, leading, np.zeros((0, 0, 3)) if stresses is None else stresses,
             )  # fmt: skip

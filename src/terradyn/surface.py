@@ -66,8 +66,8 @@ def terrain_height(x, y, height, terrain, grid):
     ``height + terrain[0] x + terrain[1] y``, plus the bilinear
     interpolation of ``grid`` (shape (ny, nx); ``grid[j, i]`` is the height
     at ``(terrain[2] + i terrain[4], terrain[3] + j terrain[5])``) unless it
-    is None.  Outside the grid the height is that of its nearest edge
-    (constant extension).  A non-finite coordinate gives NaN.
+    is None (a plane).  Outside the grid the height is that of its nearest
+    edge (constant extension).  A non-finite coordinate gives NaN.
     """
     h = height + terrain[0] * x + terrain[1] * y
     if grid is None:  # a plane: numba compiles this branch alone for grid None
@@ -813,16 +813,22 @@ def level_height(surface):
 def kernel_terrain(surface):
     """The description of a surface the compiled kernels read.
 
+    A level surface is described as a plane of gradient 0 (so that the
+    kernels compile once for both, :mod:`terradyn.jit`; they take their
+    one-height branch when told it is level, :func:`is_level`); a
+    heightfield adds its grid (a second machine code: the plane's is 1.7
+    times faster without the grid branch, measured in
+    ``benchmarks/bench_evaluator.py``).
+
     Returns
     -------
     height : float
         Height at the horizontal origin [m] (of the plane part).
-    terrain : numpy.ndarray, shape (10,), or None
+    terrain : numpy.ndarray, shape (10,)
         Height gradient ``(dh/dx, dh/dy)`` [-], grid origin (2) [m], grid
         spacing (2) [m], corner-reach scale [-], inverse spacing (2) [1/m],
         highest grid height [m] (+inf without a grid; see
-        :func:`terrain_height`);
-        None for a level surface (the kernels' one-height branch).
+        :func:`terrain_height`).
     grid : numpy.ndarray, shape (ny, nx), or None
         The heightfield's contact heights [m] (shared, not copied: the
         kernels see its updates); None for a plane or level surface.
@@ -834,15 +840,19 @@ def kernel_terrain(surface):
     """
     surface = as_surface(surface)
     if isinstance(surface, FlatSurface) or is_level(surface):
-        return surface.height, None, None
+        return surface.height, _plane_terrain(0.0, 0.0), None
     if isinstance(surface, PlaneSurface):
         gx, gy = surface.gradient
-        scale = math.sqrt(1.0 + gx * gx + gy * gy) * (1.0 + 1e-12)
-        terrain = np.array([gx, gy, 0.0, 0.0, 1.0, 1.0, scale, 1.0, 1.0, np.inf])
-        return surface.height, terrain, None
+        return surface.height, _plane_terrain(gx, gy), None
     if isinstance(surface, HeightField):
         return 0.0, surface._terrain, surface._contact
     raise TypeError(
         f"surface: the force kernels take a FlatSurface, PlaneSurface or HeightField, "
         f"got {type(surface).__name__}"
     )
+
+
+def _plane_terrain(gx, gy):
+    """The terrain parameters of a plane of gradient ``(gx, gy)`` [-]."""
+    scale = math.sqrt(1.0 + gx * gx + gy * gy) * (1.0 + 1e-12)
+    return np.array([gx, gy, 0.0, 0.0, 1.0, 1.0, scale, 1.0, 1.0, np.inf])
