@@ -119,11 +119,6 @@ def _first_column_of_test(values, out):
         row[0] = values[k]
 
 
-@jit.compiled
-def _passing_on_of_test(values, weights, out):
-    _weighted_sum_of_test(values, weights if values.shape[0] else values, out)
-
-
 def _read_only(values):
     values = np.array(values, dtype=float)
     values.flags.writeable = False
@@ -162,18 +157,3 @@ def test_an_argument_whose_view_is_written_keeps_its_type():
     _first_column_of_test(np.arange(3.0), out)
     np.testing.assert_array_equal(out[:, 0], [0.0, 1.0, 2.0])
     assert [t.mutable for t in globals()["_first_column_of_test"].signatures[0]] == [True, True]
-
-
-def test_an_argument_handed_to_a_helper_that_only_reads_it_is_read_only():
-    # transitively: the 3D kernel's entries hand every input to _rft3d_pose, which
-    # was compiled once per write flag of each (22 times in the suite) before this rule
-    assert jit.read_only_arguments(_passing_on_of_test._function) == {0, 1}
-    values = np.arange(3.0)
-    for args in [(values, np.ones(3)), (_read_only(values), _read_only(np.ones(3)))]:
-        out = np.zeros(1)
-        _passing_on_of_test(*args, out)
-        assert out[0] == 3.0
-    assert len(globals()["_passing_on_of_test"].signatures) == 1
-    # the helper that writes its argument keeps it writable in its caller
-    helper = globals()["_fill_rows_of_test"]
-    assert 1 not in jit.read_only_arguments(getattr(helper, "_function", None) or helper.py_func)

@@ -261,26 +261,20 @@ def _compile(function):
         config.CACHE_DIR = saved
 
 
-_ALLOWED_ATTRIBUTES = frozenset({"shape", "size", "ndim", "dtype", "flat"})
+_ALLOWED_ATTRIBUTES = frozenset({"shape", "size", "ndim", "dtype"})
 
 
-def read_only_arguments(function, _seen=frozenset()):
+def read_only_arguments(function):
     """Positions of the arguments ``function`` only reads: in its source each
     use is an indexed load (``a[i]``, ``a[i, 0]``), ``a.shape``, ``a.size``,
-    ``a.ndim``, ``a.dtype``, ``a.flat``, ``len(a)`` or ``a is None``, or it (or ``a[k]``) is
-    handed to another compiled function of the package at a position that
-    function only reads, by the same rule (transitively).  Anything else (a
-    store, any other call taking the array or ``a[k]``, an alias, a return)
-    keeps the argument's own type.  (A view written after all, as ``row =
-    a[k]; row[0] = 1``, or ``a.flat[0] = 1``, is found by numba's typing:
-    the function is then compiled as called.)"""
+    ``a.ndim``, ``a.dtype`` or ``len(a)``.  Anything else (a store, a call
+    taking the array or ``a[k]``, an alias, a return) keeps the argument's own
+    type.  (A view written after all, as ``row = a[k]; row[0] = 1``, is found
+    by numba's typing: the function is then compiled as called.)"""
     import ast
     import inspect
     import textwrap
 
-    if id(function) in _seen:  # a cycle: nothing is known to be only read
-        return frozenset()
-    seen = _seen | {id(function)}
     try:
         tree = ast.parse(textwrap.dedent(inspect.getsource(function)))
     except (OSError, TypeError, SyntaxError):
@@ -293,7 +287,6 @@ def read_only_arguments(function, _seen=frozenset()):
     for node in ast.walk(definition):
         for child in ast.iter_child_nodes(node):
             parents[child] = node
-    namespace = getattr(function, "__globals__", {})
     used_otherwise = set()
     for node in ast.walk(definition):
         if not (isinstance(node, ast.Name) and node.id in names):
@@ -303,16 +296,10 @@ def read_only_arguments(function, _seen=frozenset()):
             isinstance(node.ctx, ast.Load)
             and (
                 (isinstance(parent, ast.Subscript) and parent.value is node
-                 and isinstance(parent.ctx, ast.Load)
-                 and not _view_passed_on(parent, parents, namespace, seen))
+                 and isinstance(parent.ctx, ast.Load) and not _view_passed_on(parent, parents))
                 or (isinstance(parent, ast.Attribute) and parent.attr in _ALLOWED_ATTRIBUTES)
                 or (isinstance(parent, ast.Call) and isinstance(parent.func, ast.Name)
                     and parent.func.id == "len" and node in parent.args)
-                or (isinstance(parent, ast.Compare) and len(parent.ops) == 1
-                    and isinstance(parent.ops[0], (ast.Is, ast.IsNot))
-                    and isinstance(parent.comparators[0], ast.Constant)
-                    and parent.comparators[0].value is None)
-                or _read_by_callee(node, parents, namespace, seen)
             )
         ):  # fmt: skip
             continue
@@ -320,29 +307,9 @@ def read_only_arguments(function, _seen=frozenset()):
     return frozenset(i for i, name in enumerate(names) if name not in used_otherwise)
 
 
-def _read_by_callee(node, parents, namespace, seen):
-    """True if ``node`` is handed (positionally, perhaps through ``x if c else
-    y``) to a compiled function of ``namespace`` that only reads that argument."""
-    import ast
-
-    call = parents.get(node)
-    while isinstance(call, ast.IfExp) and node is not call.test:  # f(a if c else b)
-        node, call = call, parents.get(call)
-    if not (isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and node in call.args):
-        return False
-    if any(isinstance(argument, ast.Starred) for argument in call.args):
-        return False
-    callee = namespace.get(call.func.id)
-    python = getattr(callee, "_function", None) or getattr(callee, "py_func", None)
-    if python is None or not (isinstance(callee, _Deferred) or hasattr(callee, "overloads")):
-        return False
-    return call.args.index(node) in read_only_arguments(python, seen)
-
-
-def _view_passed_on(subscript, parents, namespace=None, seen=frozenset()):
+def _view_passed_on(subscript, parents):
     """True if ``subscript`` (``a[k]``: perhaps a view) is handed to a call, which
-    may write into it (unless it is a compiled function that only reads it);
-    ``a[i, j]`` counts as an element."""
+    may write into it; ``a[i, j]`` counts as an element."""
     import ast
 
     if isinstance(subscript.slice, ast.Tuple):
@@ -350,9 +317,7 @@ def _view_passed_on(subscript, parents, namespace=None, seen=frozenset()):
     node, call = subscript, parents.get(subscript)
     while isinstance(call, ast.IfExp):  # f(a[k] if c else b)
         node, call = call, parents.get(call)
-    if not (isinstance(call, ast.Call) and node in call.args):
-        return False
-    return namespace is None or not _read_by_callee(subscript, parents, namespace, seen)
+    return isinstance(call, ast.Call) and node in call.args
 
 
 def _reading_inputs(dispatcher):
