@@ -228,6 +228,13 @@ def test_3d_batch_equals_a_loop_of_single_evaluations(material):
     empty = evaluator.evaluate_batch(np.empty((0, 3)), np.empty((0, 3, 3)), np.empty((0, 3)),
                                      np.empty((0, 3)))  # fmt: skip
     assert empty[0].shape == (0, 3) and empty[1].shape == (0, 3)
+    # the unchecked entry (the lander's right-hand side) fills the same numbers
+    unchecked = (np.empty((9, 3)), np.empty((9, 3)))
+    evaluator.evaluate_batch_unchecked(
+        positions, np.ascontiguousarray(matrices), velocities, omegas, heights, *unchecked
+    )
+    np.testing.assert_array_equal(unchecked[0], out[0])
+    np.testing.assert_array_equal(unchecked[1], out[1])
 
 
 @pytest.mark.parametrize("material", [LI, _AngleOnlyLaw(LI.law)], ids=["fourier", "angle-law"])

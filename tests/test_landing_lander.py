@@ -133,3 +133,16 @@ def test_bad_legs_and_landers_are_named():
     with pytest.raises(ValueError, match="inertia"):
         Lander(mass=1.0, inertia=-np.eye(3), legs=[CompliantLeg(PAD)],
                attachments=[[0, 0, 0]], axes=[[0, 0, -1]], lengths=[1.0])  # fmt: skip
+
+
+def test_support_margin_is_the_signed_distance_to_the_pads_polygon():
+    from terradyn.dynamics.lander_kernel import support_margin
+
+    square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])[[2, 0, 3, 1]]
+    assert support_margin(square, 0.0, 0.0) == pytest.approx(1.0, abs=1e-15)
+    assert support_margin(square, 0.5, 0.25) == pytest.approx(0.5, abs=1e-15)
+    assert support_margin(square, 2.0, 0.0) == pytest.approx(-1.0, abs=1e-15)
+    assert support_margin(square[:2], 0.0, 0.0) == np.inf
+    lander = symmetric_lander(legs=3, span=2.0, mass=100.0, footpad=td.geometry.disk(diameter=0.2))
+    # an equilateral triangle of circumradius 1: its inradius is 1/2
+    assert lander.support_margin() == pytest.approx(0.5, abs=1e-12)
