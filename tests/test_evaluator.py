@@ -233,8 +233,10 @@ def test_3d_batch_equals_a_loop_of_single_evaluations(material):
     evaluator.evaluate_batch_unchecked(
         positions, np.ascontiguousarray(matrices), velocities, omegas, heights, *unchecked
     )
-    np.testing.assert_array_equal(unchecked[0], out[0])
-    np.testing.assert_array_equal(unchecked[1], out[1])
+    checked = evaluator.evaluate_batch(positions, matrices, velocities, omegas,
+                                       surface_heights=heights)  # fmt: skip
+    np.testing.assert_array_equal(unchecked[0], checked[0])
+    np.testing.assert_array_equal(unchecked[1], checked[1])
 
 
 @pytest.mark.parametrize("material", [LI, _AngleOnlyLaw(LI.law)], ids=["fourier", "angle-law"])
