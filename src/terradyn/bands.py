@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from terradyn.checks import whole_number
 from terradyn.geometry.elements import Elements
 from terradyn.history import ForceBands
 from terradyn.material import Material
@@ -49,9 +50,7 @@ BAND_METHODS = ("linear", "members")
 
 
 def _count(value, name):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name}: expected a whole number of draws >= 1, got {value!r}")
-    return int(value)
+    return whole_number(value, name, minimum=1)
 
 
 def _interval(value):

@@ -45,7 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from terradyn.checks import positive
+from terradyn.checks import positive, whole_number
 from terradyn.conventions import CM
 from terradyn.geometry.elements import Elements, segment_corners
 
@@ -78,9 +78,7 @@ def _float_tuple(values, name):
 def _count(value, name, minimum):
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise TypeError(f"{name}: expected an integer, got {value!r}")
-    if value < minimum:
-        raise ValueError(f"{name}: expected at least {minimum}, got {value}")
-    return int(value)
+    return whole_number(value, name, minimum=minimum)
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from terradyn.checks import positive
+from terradyn.checks import positive, whole_number
 from terradyn.geometry.mesh import from_triangles
 
 __all__ = [
@@ -27,9 +27,7 @@ __all__ = [
 
 
 def _count(value, name, minimum):
-    if isinstance(value, bool) or int(value) != value or int(value) < minimum:
-        raise ValueError(f"{name}: expected an integer >= {minimum}, got {value!r}")
-    return int(value)
+    return whole_number(value, name, minimum=minimum)
 
 
 def revolution_mesh(radii, heights, *, n_around=48):
