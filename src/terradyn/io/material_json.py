@@ -244,22 +244,14 @@ def _unit_scale(law_kind, component, units):
 
 def _check_table_size(coefficients, source):
     """Refuse harmonics whose coefficient table exceeds the memory budget."""
-    from terradyn.laws.fourier import parse_term
-    from terradyn.memory import check_size
+    from terradyn.laws.fourier_terms import check_table_size, parse_term
 
     names = [f"{c}[{key}]" for c, entries in coefficients.items() for key in entries]
     try:
         parsed = [parse_term(name) for name in names]
     except ValueError:
         return  # the law itself names the bad term
-    if parsed:
-        size_m = max(abs(m) for _, m, _ in parsed)
-        size_n = max(abs(n) for _, _, n in parsed)
-        check_size(
-            16.0 * (2 * size_m + 1) * (2 * size_n + 1),
-            name=f"{source}: field 'coefficients'",
-            what=f"harmonics up to m = {size_m}, n = {size_n}",
-        )
+    check_table_size(parsed, name=f"{source}: field 'coefficients'")
 
 
 def material_from_dict(data, *, source="material"):

@@ -31,6 +31,7 @@ __all__ = [
     "FULL_TERMS",
     "LI2013_TERMS",
     "VERTICAL_COMPONENTS",
+    "check_table_size",
     "design_matrix",
     "format_term",
     "parse_term",
@@ -168,3 +169,30 @@ def design_matrix(terms, attack_angle, intrusion_angle):
         (cos if c in COSINE_COMPONENTS else sin)[..., index[(mm, nn)]] for c, mm, nn in parsed
     ]
     return np.stack(columns, axis=-1)
+
+
+def check_table_size(terms, *, name):
+    """Refuse terms whose harmonic coefficient table would exceed the memory
+    budget (:func:`terradyn.memory.check_size`), before it is allocated.
+
+    Parameters
+    ----------
+    terms : sequence of (str, int, int)
+        Parsed terms (:func:`parse_term`); an empty sequence passes.
+    name : str
+        What the terms came from, for the message (an option or a field).
+
+    Raises
+    ------
+    ValueError
+        A table of ``(2 max|m| + 1) x (2 max|n| + 1)`` complex entries (16
+        bytes each) over the budget.
+    """
+    from terradyn.memory import check_size
+
+    if not terms:
+        return
+    size_m = max(abs(m) for _, m, _ in terms)
+    size_n = max(abs(n) for _, _, n in terms)
+    check_size(16.0 * (2 * size_m + 1) * (2 * size_n + 1), name=name,
+               what=f"harmonics up to m = {size_m}, n = {size_n}")  # fmt: skip

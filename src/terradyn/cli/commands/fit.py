@@ -121,20 +121,13 @@ def _terms(text):
 
 def _check_terms_size(names):
     """The harmonic table of the terms against the memory budget."""
-    from terradyn.laws.fourier import parse_term
-    from terradyn.memory import check_size
+    from terradyn.laws.fourier_terms import check_table_size, parse_term
 
     try:
         parsed = [parse_term(name) for name in names]
     except ValueError as error:
         raise ValueError(f"--terms: {error}") from None
-    size_m = max(abs(m) for _, m, _ in parsed)
-    size_n = max(abs(n) for _, _, n in parsed)
-    check_size(
-        16.0 * (2 * size_m + 1) * (2 * size_n + 1),
-        name="--terms",
-        what=f"harmonics up to m = {size_m}, n = {size_n}",
-    )
+    check_table_size(parsed, name="--terms")
 
 
 def _number(value, spec, width=0):
