@@ -44,11 +44,11 @@ def save_figure(figure, path, *, dpi=110):
     """Write a figure (or a :class:`~terradyn.plotting.style.Drawn`) as PNG
     atomically and close it.  Returns the path."""
     from terradyn.io.atomic import atomic_path
-    from terradyn.plotting._backend import pyplot
+    from terradyn.plotting._backend import bounding_box, pyplot
 
     figure = getattr(figure, "figure", figure)
     with atomic_path(path) as temporary:
-        figure.savefig(temporary, format="png", dpi=dpi, bbox_inches="tight")
+        figure.savefig(temporary, format="png", dpi=dpi, bbox_inches=bounding_box(figure))
     pyplot().close(figure)
     return path
 

@@ -208,7 +208,7 @@ def run(args):
     text = _table(cycle)
     if args.figure:
         from terradyn.io.atomic import atomic_path
-        from terradyn.plotting._backend import pyplot
+        from terradyn.plotting._backend import bounding_box, pyplot
         from terradyn.plotting.gait import cycle_figure
 
         figure = cycle_figure(cycle.phase, cycle.force, cycle.moment, cycle.power,
@@ -216,7 +216,7 @@ def run(args):
         try:
             with atomic_path(args.figure) as temporary:  # in the format its suffix names
                 figure.savefig(temporary, dpi=120, format=args.figure.suffix.lstrip(".").lower(),
-                               bbox_inches="tight")  # fmt: skip
+                               bbox_inches=bounding_box(figure))  # fmt: skip
         finally:
             pyplot().close(figure)
     write_text_atomic(output, text)
