@@ -349,19 +349,6 @@ def _rft3d_pose(
 
 
 @compiled
-def _pose_single(
-    body, m, position, velocity, omega, coefficients, table, parameters, height, terrain, grid,
-    force, moment,
-):  # fmt: skip
-    """:func:`_rft3d_pose` into ``force`` (3,) and ``moment`` (3,)."""
-    unused = np.zeros(0, dtype=np.bool_)
-    force[0], force[1], force[2], moment[0], moment[1], moment[2], _ = _rft3d_pose(
-        body, m, position, velocity, omega, coefficients, table, parameters, height, terrain,
-        grid, False, unused, unused, np.zeros((0, 3)),
-    )  # fmt: skip
-
-
-@compiled
 def _pose_batch(
     bodies, matrices, positions, velocities, omegas, coefficients, table, parameters, heights,
     terrain, grid, forces, moments,
@@ -400,8 +387,10 @@ def _pose_steps(
         )  # fmt: skip
 
 
-# The entries called from Python are _pose_single, _pose_batch and _pose_steps (3D:
-# every law and surface, one machine code each) and the _fourier2d_ entries (2D).
+# The entries called from Python are _pose_batch and _pose_steps (3D: every law and
+# surface) and _fourier2d_batch (2D); a single pose is a batch of one (a separate
+# single-pose entry cost its own compile of the fused loop, 5 s each, for less than 1 us
+# per call).
 
 #: the harmonic table of a law without one (3D-RFT), for the kernels
 _NO_TABLE = np.zeros((0, 1, 1))
@@ -557,20 +546,10 @@ def _fourier2d_pose(body, angle, position, velocity, omega, table, parameters, h
 
 
 @compiled
-def _fourier2d_single(
-    body, angle, position, velocity, omega, table, parameters, height, force, moment
-):
-    """:func:`_fourier2d_pose` into ``force`` (2,) and ``moment`` (1,)."""
-    force[0], force[1], moment[0] = _fourier2d_pose(
-        body, angle, position, velocity, omega, table, parameters, height
-    )
-
-
-@compiled
 def _fourier2d_batch(
     bodies, angles, positions, velocities, omegas, table, parameters, heights, forces, moments,
 ):  # fmt: skip
-    """:func:`_fourier2d_pose` for each pose (see :func:`_rft3d_batch`)."""
+    """:func:`_fourier2d_pose` for each pose (see :func:`_pose_batch`)."""
     several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
     for k in range(angles.shape[0]):
         body = bodies[k] if several_bodies else bodies[0]
@@ -727,10 +706,10 @@ def _body_tables(body):
 
 
 def _kernels_3d():
-    """The 3D entries (single, batch, steps), looked up now: after the first
+    """The 3D entries (batch, steps), looked up now: after the first
     compilation the module holds dispatchers in place of the proxies
     (:mod:`terradyn.jit`), one call layer fewer."""
-    return _pose_single, _pose_batch, _pose_steps
+    return _pose_batch, _pose_steps
 
 
 def _projected_table(law):
@@ -870,7 +849,7 @@ class Evaluator:
         self.moment_point.setflags(write=False)
         self.inertia = bool(inertia)
         self._batched = tables.shape[0] != 1
-        self._single_kernel = self._batch_kernel = None  # the NumPy law path
+        self._batch_kernel = None  # the NumPy law path
         if dimension == 3:
             self._build_3d(material)
         else:
@@ -908,7 +887,7 @@ class Evaluator:
             )  # fmt: skip
             # the kernel arguments between the angular velocity and the height
             self._law_args = (coefficients, table, self._parameters)
-            self._single_kernel, self._batch_kernel, self._steps_kernel = _kernels_3d()
+            self._batch_kernel, self._steps_kernel = _kernels_3d()
 
     def _build_2d(self, material):
         if self.inertia:
@@ -928,7 +907,7 @@ class Evaluator:
                 [float(self.closed), self._offset, self.rest_speed, *self.moment_point]
             )
             self._law_args = (self._coefficients, self._parameters)
-            self._single_kernel, self._batch_kernel = _fourier2d_single, _fourier2d_batch
+            self._batch_kernel = _fourier2d_batch
 
     # -- properties --------------------------------------------------------------------
 
@@ -1003,16 +982,7 @@ class Evaluator:
             scalar = d == 2
         else:
             force, moment, scalar = self._single_outputs(out)
-        kernel = self._single_kernel
-        if kernel is None:
-            self.evaluate_unchecked(
-                position, orientation, velocity, angular_velocity, force, moment
-            )
-        else:  # the call of evaluate_unchecked, written out: one Python call fewer
-            kernel(
-                self._table, orientation, position, velocity, angular_velocity, *self._law_args,
-                self.surface_height, *self._surface_args, force, moment,
-            )  # fmt: skip
+        self.evaluate_unchecked(position, orientation, velocity, angular_velocity, force, moment)
         if scalar:
             return force, float(moment[0])
         return (force, moment) if out is None else out
@@ -1039,12 +1009,20 @@ class Evaluator:
         ``angular_velocity`` are Python floats); nothing is checked, a wrong
         shape gives wrong numbers or a numba typing error.  Returns None.
         """
-        kernel = self._single_kernel
-        if kernel is not None:
-            kernel(
-                self._table, orientation, position, velocity, angular_velocity, *self._law_args,
-                self.surface_height, *self._surface_args, force, moment,
-            )  # fmt: skip
+        kernel = self._batch_kernel
+        if kernel is not None:  # a batch of one pose: one compiled entry for both (module notes)
+            if self.dimension == 3:
+                kernel(
+                    self._tables, orientation[None], position[None], velocity[None],
+                    angular_velocity[None], *self._law_args, self._heights, *self._surface_args,
+                    force[None], moment[None],
+                )  # fmt: skip
+            else:
+                kernel(
+                    self._tables, np.array([orientation]), position[None], velocity[None],
+                    np.array([angular_velocity]), *self._law_args, self._heights, force[None],
+                    moment,
+                )  # fmt: skip
             return
         if self.dimension == 3:
             forces, moments = self._numpy_3d(

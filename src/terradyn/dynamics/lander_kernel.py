@@ -236,9 +236,14 @@ def support_margin(points, cx, cy):
         mean_y += points[i, 1]
     mean_x, mean_y = mean_x / k, mean_y / k
     angles = np.empty(k)
-    for i in range(k):
-        angles[i] = math.atan2(points[i, 1] - mean_y, points[i, 0] - mean_x)
-    order = np.argsort(angles)
+    order = np.empty(k, dtype=np.int64)
+    for i in range(k):  # insertion sort by angle (a few legs; np.argsort cost 4 s to compile)
+        angle = math.atan2(points[i, 1] - mean_y, points[i, 0] - mean_x)
+        j = i
+        while j > 0 and angles[j - 1] > angle:
+            angles[j], order[j] = angles[j - 1], order[j - 1]
+            j -= 1
+        angles[j], order[j] = angle, i
     margin = math.inf
     for j in range(k):
         ax, ay = points[order[j], 0], points[order[j], 1]
