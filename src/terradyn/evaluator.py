@@ -610,15 +610,21 @@ def _array(value, name, shape, unit):
         array = np.ascontiguousarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         raise ValueError(f"{name}: expected numbers {unit}, got {type(value).__name__}") from None
-    if array.shape == shape:
-        return array
-    if np.ndim(value) == len(shape) and all(
+    if array.shape == shape or (np.ndim(value) == len(shape) and all(
         s is None or s == t for s, t in zip(shape, array.shape, strict=True)
-    ):
-        return array
+    )):  # fmt: skip
+        return _writable(array)
     expected = ", ".join("B" if s is None else str(s) for s in shape)
     expected = f"({expected},)" if len(shape) == 1 else f"({expected})"
     raise ValueError(f"{name}: expected shape {expected} {unit}, got {np.shape(value)}")
+
+
+def _writable(array):
+    """``array``, or a writable copy of a read-only one: the kernels then see one
+    array type whatever the caller's write flags (numba compiles a function once
+    per type, and a read-only array is another type: each compile of the fused
+    3D loop costs seconds, :mod:`terradyn.jit`)."""
+    return array if array.flags.writeable else array.copy()
 
 
 def _matrices(value, name, shape):
@@ -1217,6 +1223,8 @@ class Evaluator:
         nothing.  The same kernels and rules as :meth:`evaluate_batch`.
         """
         k, n = matrices.shape[0], self.count
+        matrices, positions = _writable(matrices), _writable(positions)
+        velocities, omegas = _writable(velocities), _writable(omegas)
         force, moment = np.empty((k, 3)), np.empty((k, 3))
         stresses = np.zeros((k, n, 3)) if return_stresses else None
         if self.compiled:
