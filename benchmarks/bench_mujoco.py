@@ -32,7 +32,6 @@ import time
 import mujoco
 import numpy as np
 
-from terradyn.geometry import from_triangles, outer_radius, wheel_mesh
 from terradyn.integrations.mujoco import GranularTerrain
 from terradyn.laws.rft3d import RFT3DLaw
 from terradyn.material import Material
@@ -40,30 +39,17 @@ from terradyn.material import Material
 #: the issue's target: coupling cost beyond MuJoCo's step [s]
 TARGET = 0.2e-3
 
-MODEL = """
-<mujoco model="single-wheel rig">
-  <option timestep="5e-4" integrator="implicitfast"/>
-  <asset><mesh name="wheel" vertex="{vertices}" face="{faces}"/></asset>
-  <worldbody>
-    <body name="carriage" pos="0 0 {height}">
-      <joint name="travel" type="slide" axis="1 0 0"/>
-      <inertial pos="0 0 0" mass="10" diaginertia="1 1 1"/>
-      <body name="sled">
-        <joint name="sinkage" type="slide" axis="0 0 1"/>
-        <inertial pos="0 0 0" mass="3.077" diaginertia="0.01 0.01 0.01"/>
-        <body name="wheel">
-          <joint name="axle" type="hinge" axis="0 1 0"/>
-          <geom name="wheel" type="mesh" mesh="wheel" mass="1"/>
-        </body>
-      </body>
-    </body>
-  </worldbody>
-  <actuator>
-    <velocity joint="travel" kv="1e5"/>
-    <velocity joint="axle" kv="1e5"/>
-  </actuator>
-</mujoco>
-"""
+
+def _rig():
+    """examples/mujoco_wheel_rig.py as a module (its rig, at the benchmark's mesh)."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "mujoco_wheel_rig.py"
+    spec = importlib.util.spec_from_file_location("mujoco_wheel_rig", path)
+    rig = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(rig)
+    return rig
 
 
 def per_step(function, steps, repeats):
@@ -83,12 +69,7 @@ def main():
     parser.add_argument("--repeats", type=int, default=5, help="timed runs (best kept)")
     options = parser.parse_args()
 
-    vertices, faces = wheel_mesh(radius=0.1, width=0.06, n_around=128, n_across=3)
-    outer = outer_radius(from_triangles(vertices, faces))
-    model = mujoco.MjModel.from_xml_string(MODEL.format(
-        height=outer, vertices=" ".join(f"{x:.9g}" for x in vertices.ravel()),
-        faces=" ".join(str(i) for i in faces.ravel()),
-    ))  # fmt: skip
+    model, _, outer = _rig().rig_model(n_around=128, n_across=3)  # 40 N, 5e-4 s steps
     sand = Material("bench-sand", RFT3DLaw.from_medium(bulk_density=1500.0,
                                                        internal_friction=0.5))  # fmt: skip
     rim_speed, slip = 0.2, 0.3

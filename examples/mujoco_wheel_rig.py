@@ -47,6 +47,49 @@ MODEL = """
 """
 
 
+def rig_model(*, radius=0.1, width=0.06, n_around=48, n_across=2, timestep=5e-4, load=40.0,
+              wheel_mass=1.0, gain=1e5):  # fmt: skip
+    """The rig as a MuJoCo model with terradyn's wheel mesh.
+
+    Parameters
+    ----------
+    radius, width : float
+        Wheel [m].
+    n_around, n_across : int
+        Sides of the rim polygon, and divisions across the tread.
+    timestep : float
+        MuJoCo step [s].
+    load : float
+        Weight of sled and wheel under g = 9.81 m/s^2 [N].
+    wheel_mass : float
+        [kg].
+    gain : float
+        Gain of both velocity actuators.
+
+    Returns
+    -------
+    (mujoco.MjModel, Elements, float)
+        The model, the wheel as terradyn elements, its outer radius [m] (the
+        carriage's height, so the wheel starts touching the surface).
+    """
+    import mujoco
+
+    import terradyn as td
+    from terradyn.geometry import outer_radius, wheel_mesh
+
+    vertices, faces = wheel_mesh(radius=radius, width=width, n_around=n_around,
+                                 n_across=n_across)  # fmt: skip
+    body = td.geometry.from_triangles(vertices, faces)
+    outer = outer_radius(body)
+    model = mujoco.MjModel.from_xml_string(MODEL.format(
+        timestep=timestep, height=outer, sled_mass=load / 9.81 - wheel_mass,
+        wheel_mass=wheel_mass, gain=gain,
+        vertices=" ".join(f"{x:.9g}" for x in vertices.ravel()),
+        faces=" ".join(str(i) for i in faces.ravel()),
+    ))  # fmt: skip
+    return model, body, outer
+
+
 def main(*, slip=0.3, load=40.0, radius=0.1, width=0.06, rim_speed=0.2, duration=1.0,
          average=0.4, timestep=5e-4, rest_speed=5e-3, n_around=48):  # fmt: skip
     """Run the rig at one slip and compare with ``steady_state``.
@@ -82,7 +125,6 @@ def main(*, slip=0.3, load=40.0, radius=0.1, width=0.06, rim_speed=0.2, duration
 
     import terradyn as td
     from terradyn.dynamics.wheel import steady_state
-    from terradyn.geometry import outer_radius, wheel_mesh
     from terradyn.integrations.mujoco import GranularTerrain
     from terradyn.laws import RFT3DLaw
 
@@ -90,21 +132,12 @@ def main(*, slip=0.3, load=40.0, radius=0.1, width=0.06, rim_speed=0.2, duration
     sand = td.Material(
         name="sand (3D-RFT)", law=RFT3DLaw.from_medium(bulk_density=1500.0, internal_friction=0.5)
     )
-    shape = {"radius": radius, "width": width, "n_around": n_around, "n_across": 2}
-    vertices, faces = wheel_mesh(**shape)
-    body = td.geometry.from_triangles(vertices, faces)
-    outer = outer_radius(body)
+    model, body, outer = rig_model(radius=radius, width=width, n_around=n_around,
+                                   timestep=timestep, load=load)  # fmt: skip
     if slip >= 0:  # driving: omega R = rim speed, v = (1 - s) omega R
         omega, speed = rim_speed / outer, (1.0 - slip) * rim_speed
     else:  # braking: v = rim speed, omega R = (1 + s) v
         omega, speed = (1.0 + slip) * rim_speed / outer, rim_speed
-    wheel_mass = 1.0
-    model = mujoco.MjModel.from_xml_string(MODEL.format(
-        timestep=timestep, height=outer, sled_mass=load / 9.81 - wheel_mass,
-        wheel_mass=wheel_mass, gain=1e5,
-        vertices=" ".join(f"{x:.9g}" for x in vertices.ravel()),
-        faces=" ".join(str(i) for i in faces.ravel()),
-    ))  # fmt: skip
     data = mujoco.MjData(model)
     data.ctrl[:] = speed, omega
     data.qvel[0], data.qvel[2] = speed, omega

@@ -97,26 +97,23 @@ def test_the_hold_lets_go_of_a_body_that_leaves():
     assert forces[-1] == 0.0
 
 
-def test_a_wheel_on_its_rig_rests_under_load_and_drives_off():
-    """The articulated case (carriage, sled, wheel; examples/mujoco_wheel_rig.py)
-    with both servos at zero speed: the wheel sinks, is held and carries its 40 N
-    exactly, without creep; commanded to roll, it leaves the hold and rolls."""
+def _wheel_rig():
+    """examples/mujoco_wheel_rig.py as a module."""
     import importlib.util
     from pathlib import Path
-
-    from terradyn.geometry import from_triangles, outer_radius, wheel_mesh
 
     path = Path(__file__).resolve().parents[1] / "examples" / "mujoco_wheel_rig.py"
     spec = importlib.util.spec_from_file_location("mujoco_wheel_rig", path)
     rig = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(rig)
-    vertices, faces = wheel_mesh(radius=0.1, width=0.06, n_around=48, n_across=2)
-    outer = outer_radius(from_triangles(vertices, faces))
-    model = mujoco.MjModel.from_xml_string(rig.MODEL.format(
-        timestep=5e-4, height=outer, sled_mass=40.0 / 9.81 - 1.0, wheel_mass=1.0, gain=1e5,
-        vertices=" ".join(f"{x:.9g}" for x in vertices.ravel()),
-        faces=" ".join(str(i) for i in faces.ravel()),
-    ))  # fmt: skip
+    return rig
+
+
+def test_a_wheel_on_its_rig_rests_under_load_and_drives_off():
+    """The articulated case (carriage, sled, wheel; examples/mujoco_wheel_rig.py)
+    with both servos at zero speed: the wheel sinks, is held and carries its 40 N
+    exactly, without creep; commanded to roll, it leaves the hold and rolls."""
+    model, _, _ = _wheel_rig().rig_model()  # 40 N, 5e-4 s steps
     data = mujoco.MjData(model)
     terrain = GranularTerrain(model, ["wheel"], LAW)
     terrain.step(data, 400)
@@ -242,22 +239,7 @@ def test_a_wheel_driven_slower_than_the_rest_speed_is_not_dragged_by_the_hold():
     with hold=False (seen 1.85 and 1.91 N over the last 0.3 s of 0.6 s; held on 1 of
     those 600 steps).  Before, the wheel stayed held on 94 % of its steps and the
     spring dragged it at -50 N."""
-    import importlib.util
-    from pathlib import Path
-
-    from terradyn.geometry import from_triangles, outer_radius, wheel_mesh
-
-    path = Path(__file__).resolve().parents[1] / "examples" / "mujoco_wheel_rig.py"
-    spec = importlib.util.spec_from_file_location("mujoco_wheel_rig", path)
-    rig = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(rig)
-    vertices, faces = wheel_mesh(radius=0.1, width=0.06, n_around=48, n_across=2)
-    outer = outer_radius(from_triangles(vertices, faces))
-    model = mujoco.MjModel.from_xml_string(rig.MODEL.format(
-        timestep=5e-4, height=outer, sled_mass=40.0 / 9.81 - 1.0, wheel_mass=1.0, gain=1e5,
-        vertices=" ".join(f"{x:.9g}" for x in vertices.ravel()),
-        faces=" ".join(str(i) for i in faces.ravel()),
-    ))  # fmt: skip
+    model, _, outer = _wheel_rig().rig_model()  # 40 N, 5e-4 s steps
     pulls, held = {}, {}
     for hold in (True, False):
         data = mujoco.MjData(model)
