@@ -83,6 +83,26 @@ __all__ = ["CRUSH_BAND", "CompliantLeg", "series_force"]
 CRUSH_BAND = 1e-3
 
 
+def check_footpad(footpad):
+    """Refuse a footpad that is not a single 3D body (the legs' rule)."""
+    if not isinstance(footpad, Elements) or footpad.dimension != 3:
+        raise TypeError(f"footpad: expected 3D terradyn.geometry.Elements, got {type(footpad)}")
+    if footpad.batch_shape != ():
+        raise ValueError(f"footpad: expected a single body, got {footpad.batch_shape}")
+
+
+def check_stroke(leg):
+    """Check and set, in place, the ``stroke`` [m] and ``crush_force`` [N] of a
+    frozen leg value (a crushable leg needs a stroke)."""
+    object.__setattr__(leg, "stroke", positive(leg.stroke, "stroke", unit="m", allow_zero=True))
+    if leg.crush_force is not None:
+        object.__setattr__(
+            leg, "crush_force", positive(leg.crush_force, "crush_force", unit="N")
+        )
+        if leg.stroke == 0:
+            raise ValueError("stroke: a crushable leg needs a stroke > 0 [m]")
+
+
 @dataclass(frozen=True)
 class CompliantLeg:
     """One compliant leg of a lander (module notes).
@@ -121,12 +141,7 @@ class CompliantLeg:
     rotational_stiffness: float = 0.0
 
     def __post_init__(self):
-        if not isinstance(self.footpad, Elements) or self.footpad.dimension != 3:
-            raise TypeError(
-                f"footpad: expected 3D terradyn.geometry.Elements, got {type(self.footpad)}"
-            )
-        if self.footpad.batch_shape != ():
-            raise ValueError(f"footpad: expected a single body, got {self.footpad.batch_shape}")
+        check_footpad(self.footpad)
         if self.stiffness is not None:
             object.__setattr__(
                 self, "stiffness", positive(self.stiffness, "stiffness", unit="N/m")
@@ -138,15 +153,7 @@ class CompliantLeg:
             object.__setattr__(
                 self, "damping", positive(self.damping, "damping", unit="N s/m", allow_zero=True)
             )
-        object.__setattr__(
-            self, "stroke", positive(self.stroke, "stroke", unit="m", allow_zero=True)
-        )
-        if self.crush_force is not None:
-            object.__setattr__(
-                self, "crush_force", positive(self.crush_force, "crush_force", unit="N")
-            )
-            if self.stroke == 0:
-                raise ValueError("stroke: a crushable leg needs a stroke > 0 [m]")
+        check_stroke(self)
         object.__setattr__(
             self,
             "rotational_stiffness",

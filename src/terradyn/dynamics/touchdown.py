@@ -50,6 +50,7 @@ from scipy.integrate import solve_ivp
 from terradyn import validity
 from terradyn.checks import SolverError, positive
 from terradyn.conventions import WALL_TOLERANCE
+from terradyn.dynamics.legs import check_footpad, check_stroke
 from terradyn.evaluator import Evaluator
 from terradyn.geometry.elements import Elements
 from terradyn.geometry.placement import placement
@@ -87,21 +88,8 @@ class LanderLeg:
 
     def __post_init__(self):
         object.__setattr__(self, "mass", positive(self.mass, "mass", unit="kg"))
-        if not isinstance(self.footpad, Elements) or self.footpad.dimension != 3:
-            raise TypeError(
-                f"footpad: expected 3D terradyn.geometry.Elements, got {type(self.footpad)}"
-            )
-        if self.footpad.batch_shape != ():
-            raise ValueError(f"footpad: expected a single body, got {self.footpad.batch_shape}")
-        object.__setattr__(
-            self, "stroke", positive(self.stroke, "stroke", unit="m", allow_zero=True)
-        )
-        if self.crush_force is not None:
-            object.__setattr__(
-                self, "crush_force", positive(self.crush_force, "crush_force", unit="N")
-            )
-            if self.stroke == 0:
-                raise ValueError("stroke: a crushable leg needs a stroke > 0 [m]")
+        check_footpad(self.footpad)
+        check_stroke(self)
 
 
 @dataclass(frozen=True)
