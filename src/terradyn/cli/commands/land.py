@@ -351,7 +351,9 @@ def _material(args):
     return material
 
 
-def _velocity(speed, angle_deg):
+def touchdown_velocity(speed, angle_deg):
+    """The touchdown velocity [m/s] of ``--speed-m-per-s`` and ``--angle-deg``
+    (from the vertical, toward +x), or one line naming the bad option."""
     if not np.isfinite(speed) or speed < 0:
         raise CommandError(f"--speed-m-per-s: expected a speed >= 0, got {speed}")
     if not np.isfinite(angle_deg) or not -90 < angle_deg < 90:
@@ -382,7 +384,7 @@ def _land(args, pad, material, gravity, speed, caught):
             result = touchdown(
                 _leg(args, pad),
                 material,
-                velocity=_velocity(speed, args.angle_deg),
+                velocity=touchdown_velocity(speed, args.angle_deg),
                 gravity=gravity,
                 inertia=args.inertia,
                 uncertainty=args.uncertainty,
