@@ -34,6 +34,21 @@ def _check(phase, values, name):
         raise ValueError(f"{name}: expected one row per phase ({len(phase)}), got {len(values)}")
 
 
+def _mean_panel(ax, x, values, *, colour, quantity, unit, title, key):
+    """One signed quantity against the phase, a zero line, its mean as the
+    default title; the Drawn with the line under ``key``."""
+    (line,) = ax.plot(x, values, color=colour)
+    ax.axhline(0.0, color="0.6", linewidth=0.8)
+    _phase_axis(ax, x)
+    ax.set_ylabel(style.label(quantity, unit))
+    style.force_axis(ax)
+    if title is None:
+        scale = float(np.max(np.abs(values))) if values.size else 1.0
+        title = f"mean {style.format_value(values.mean(), unit, scale=scale)}"
+    ax.set_title(title)
+    return style.Drawn(ax, {key: line})
+
+
 @style.styled("column")
 def plot_cycle_force(phase, force, *, title=None, ax=None, kind="column"):
     """Thrust (Fx), lateral (Fy, 3D) and lift (Fz) against the phase.
@@ -107,18 +122,8 @@ def plot_cycle_moment(phase, moment, *, title=None, ax=None, kind="column"):
     x = _degrees(phase)
     _check(x, moment, "moment")
     values = moment if moment.ndim == 1 else -moment[:, 1]
-    (line,) = ax.plot(x, values, color=style.COLOURS[3])
-    ax.axhline(0.0, color="0.6", linewidth=0.8)
-    _phase_axis(ax, x)
-    ax.set_ylabel(style.label("moment about the hip", "N m"))
-    style.force_axis(ax)
-    scale = float(np.max(np.abs(values))) if values.size else 1.0
-    ax.set_title(
-        title
-        if title is not None
-        else f"mean {style.format_value(values.mean(), 'N m', scale=scale)}"
-    )
-    return style.Drawn(ax, {"moment": line})
+    return _mean_panel(ax, x, values, colour=style.COLOURS[3], quantity="moment about the hip",
+                       unit="N m", title=title, key="moment")  # fmt: skip
 
 
 @style.styled("column")
@@ -145,16 +150,8 @@ def plot_cycle_power(phase, power, *, title=None, ax=None, kind="column"):
     power = np.asarray(power, dtype=float)
     x = _degrees(phase)
     _check(x, power, "power")
-    (line,) = ax.plot(x, power, color=style.COLOURS[4])
-    ax.axhline(0.0, color="0.6", linewidth=0.8)
-    _phase_axis(ax, x)
-    ax.set_ylabel(style.label("power into the medium", "W"))
-    style.force_axis(ax)
-    scale = float(np.max(np.abs(power))) if power.size else 1.0
-    ax.set_title(
-        title if title is not None else f"mean {style.format_value(power.mean(), 'W', scale=scale)}"
-    )
-    return style.Drawn(ax, {"power": line})
+    return _mean_panel(ax, x, power, colour=style.COLOURS[4], quantity="power into the medium",
+                       unit="W", title=title, key="power")  # fmt: skip
 
 
 @style.styled("page", axes_argument="axes")
