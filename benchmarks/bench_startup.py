@@ -11,14 +11,12 @@ side by side.  Targets (issue 9): ``import terradyn`` < 0.35 s and
 from __future__ import annotations
 
 import argparse
-import os
 import statistics
 import subprocess
 import sys
 import time
-from pathlib import Path
 
-SOURCE = Path(__file__).resolve().parents[1] / "src"
+from _environment import installed_environment
 
 CASES = {
     "import numpy": ["-c", "import numpy"],
@@ -43,14 +41,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=15, help="runs per case (default 15)")
     args = parser.parse_args()
-    environment = dict(os.environ)
-    # as a user's installation runs: with its bytecode cache (some shells of this project's
-    # machines set PYTHONDONTWRITEBYTECODE, which recompiles every module at every start)
-    if environment.pop("PYTHONDONTWRITEBYTECODE", None):
-        print("(PYTHONDONTWRITEBYTECODE was set; measured without it, as installs run)")
-    environment["PYTHONPATH"] = os.pathsep.join(
-        [str(SOURCE), *filter(None, [environment.get("PYTHONPATH")])]
-    )
+    environment = installed_environment()
     for arguments in CASES.values():  # warm the file cache and the .pyc files
         subprocess.run([sys.executable, *arguments], env=environment, stdout=subprocess.DEVNULL)
     print(f"{'case':18s} {'min [s]':>8s} {'median [s]':>11s} {'target [s]':>11s}")

@@ -32,7 +32,8 @@ import tempfile
 import time
 from pathlib import Path
 
-SOURCE = Path(__file__).resolve().parents[1] / "src"
+from _environment import installed_environment
+
 TARGET_S = 6.0
 INLINE = "import sys; from terradyn.study.runner import run_study; run_study(sys.argv[1])"
 
@@ -98,14 +99,7 @@ def main():
     parser.add_argument("--compare", metavar="DIR", help="a study folder to compare tables with")
     parser.add_argument("--keep", metavar="DIR", help="write the last run's study folder here")
     args = parser.parse_args()
-    environment = dict(os.environ)
-    # as a user's installation runs: with its bytecode cache (some shells of this project's
-    # machines set PYTHONDONTWRITEBYTECODE, which recompiles every module at every start)
-    if environment.pop("PYTHONDONTWRITEBYTECODE", None):
-        print("(PYTHONDONTWRITEBYTECODE was set; measured without it, as installs run)")
-    environment["PYTHONPATH"] = os.pathsep.join(
-        [str(SOURCE), *filter(None, [environment.get("PYTHONPATH")])]
-    )
+    environment = installed_environment()
     with tempfile.TemporaryDirectory(prefix="bench-study-") as scratch:
 
         def study(folder):
