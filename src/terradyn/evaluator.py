@@ -908,11 +908,11 @@ class Evaluator:
         self.compiled = table is not None
         self._offset = cohesive_depth(material)
         if self.compiled:
-            self._coefficients = np.ascontiguousarray(table, dtype=float)
+            coefficients = np.ascontiguousarray(table, dtype=float)
             self._parameters = np.array(
                 [float(self.closed), self._offset, self.rest_speed, *self.moment_point]
             )
-            self._law_args = (self._coefficients, self._parameters)
+            self._law_args = (coefficients, self._parameters)
             self._batch_kernel = _fourier2d_batch
 
     # -- properties --------------------------------------------------------------------
