@@ -170,6 +170,17 @@ def _check_legs_reach(lander, attitude, surface):
             )
 
 
+def touchdown_velocity(speed, angle_deg):
+    """The touchdown velocity [m/s] of ``--speed-m-per-s`` and ``--angle-deg``
+    (from the vertical, toward +x), or one line naming the bad option."""
+    if not np.isfinite(speed) or speed < 0:
+        raise CommandError(f"--speed-m-per-s: expected a speed >= 0, got {speed}")
+    if not np.isfinite(angle_deg) or not -90 < angle_deg < 90:
+        raise CommandError(f"--angle-deg: expected an angle in (-90, 90) degrees, got {angle_deg}")
+    angle = np.radians(angle_deg)
+    return np.array([speed * np.sin(angle), 0.0, -speed * np.cos(angle)])
+
+
 def _write_history(path, result):
     from terradyn.io.atomic import write_text_atomic
 
@@ -232,8 +243,6 @@ def run_lander(args, *, pad_of, material_of, report):
     if terrain is not None:
         _check_on_terrain(lander, attitude, terrain)
     _check_legs_reach(lander, attitude, None if terrain is not None else surface)
-    from terradyn.cli.commands.land import touchdown_velocity
-
     velocity = touchdown_velocity(args.speed_m_per_s, args.angle_deg)
     tip = args.tip_angle_deg
     if not np.isfinite(tip) or not 0 < tip < 90:

@@ -351,17 +351,6 @@ def _material(args):
     return material
 
 
-def touchdown_velocity(speed, angle_deg):
-    """The touchdown velocity [m/s] of ``--speed-m-per-s`` and ``--angle-deg``
-    (from the vertical, toward +x), or one line naming the bad option."""
-    if not np.isfinite(speed) or speed < 0:
-        raise CommandError(f"--speed-m-per-s: expected a speed >= 0, got {speed}")
-    if not np.isfinite(angle_deg) or not -90 < angle_deg < 90:
-        raise CommandError(f"--angle-deg: expected an angle in (-90, 90) degrees, got {angle_deg}")
-    angle = np.radians(angle_deg)
-    return np.array([speed * np.sin(angle), 0.0, -speed * np.cos(angle)])
-
-
 def check_ensemble(args, material):
     """--uncertainty needs laws to draw: one line naming the option."""
     if args.uncertainty is not None and material.ensemble is None:
@@ -378,6 +367,8 @@ def _leg(args, pad):
 
 
 def _land(args, pad, material, gravity, speed, caught):
+    from terradyn.cli.commands._lander import touchdown_velocity
+
     with warnings.catch_warnings(record=True) as records:
         warnings.simplefilter("always")
         try:
