@@ -22,9 +22,10 @@ from scipy.optimize import NonlinearConstraint, differential_evolution
 from terradyn.checks import SolverError, check_choice
 from terradyn.design.families import FootpadFamily
 from terradyn.design.kernel import submersion_of, translation_force_curves
+from terradyn.design.ranking import column, rows_at_angle
 from terradyn.kinematics import direction_from_intrusion_angle
 
-__all__ = ["METRICS", "OptimizationResult", "evaluate", "optimize"]
+__all__ = ["METRICS", "OptimizationResult", "evaluate", "grid_objective", "optimize"]
 
 #: what can be maximised
 METRICS = ("force", "stress")
@@ -142,6 +143,62 @@ def evaluate(
     return np.mean(values, axis=0), area
 
 
+def _grid_evaluation(family, material, options):
+    """:func:`evaluate` over every family member, in batches."""
+    grid_value, grid_area = [], []
+    for start in range(0, family.size, _GRID_BATCH):
+        depths = family.control_depths(np.arange(start, min(family.size, start + _GRID_BATCH)))
+        value, area = evaluate(family, material, depths, **options)
+        grid_value.append(value)
+        grid_area.append(area)
+    return np.concatenate(grid_value), np.concatenate(grid_area)
+
+
+def grid_objective(table, *, intrusion_angles, size, metric="force"):
+    """The objective and contact area of every member from a sweep table.
+
+    What :func:`optimize` would evaluate over the grid, read from a sweep of
+    the same family, material and depths (its ``fz_N`` is Fz at the final
+    depth, its ``area_m2`` the same contact area): the mean over the angles
+    of Fz, or of Fz / area, in the arithmetic of :func:`evaluate`.
+
+    Parameters
+    ----------
+    table : pyarrow.Table
+        A sweep table (columns ``shape``, ``gamma_deg``, ``fz_N``, ``area_m2``).
+    intrusion_angles : sequence of float
+        Intrusion angles [rad], each a value of the table's ``gamma_deg``.
+    size : int
+        Family size: each angle's rows must hold every shape ``0 .. size - 1``.
+    metric : {"force", "stress"}
+
+    Returns
+    -------
+    value, area : numpy.ndarray, shape (size,)
+        [N or Pa] and [m^2], in shape order.
+
+    Raises
+    ------
+    ValueError
+        If an angle's rows are not every shape once.
+    """
+    check_choice(metric, METRICS, "metric")
+    shapes, fz, areas = (column(table, name) for name in ("shape", "fz_N", "area_m2"))
+    values, area = [], None
+    for gamma in np.atleast_1d(np.asarray(intrusion_angles, dtype=float)):
+        rows = rows_at_angle(table, float(gamma))
+        rows = rows[np.argsort(shapes[rows], kind="stable")]
+        if not np.array_equal(shapes[rows], np.arange(size)):
+            raise ValueError(
+                f"table: expected every shape 0..{size - 1} once at "
+                f"{np.degrees(gamma):g} deg, got {rows.size} rows"
+            )
+        if area is None:
+            area = areas[rows]
+        values.append(fz[rows] if metric == "force" else fz[rows] / area)
+    return np.mean(values, axis=0), area
+
+
 def optimize(
     family,
     material,
@@ -156,6 +213,7 @@ def optimize(
     max_iterations=100,
     population_size=15,
     tolerance=1e-6,
+    grid=None,
 ):
     """Largest force or stress over continuous control depths.
 
@@ -181,6 +239,12 @@ def optimize(
     max_iterations, population_size, tolerance
         Passed to :func:`scipy.optimize.differential_evolution` as its
         ``maxiter``, ``popsize`` and ``tol``.
+    grid : (numpy.ndarray, numpy.ndarray), optional
+        The objective [N or Pa] and contact area [m^2] of every family member,
+        in index order, when they are already known: :func:`grid_objective`
+        reads them from a sweep table of the same family, material, angles and
+        depths (the sweep computes them with the same kernel, so they are the
+        same numbers).  Default: evaluated here (:func:`evaluate`).
 
     Returns
     -------
@@ -229,13 +293,15 @@ def optimize(
     }
 
     # the best grid member under the same objective (and budget)
-    grid_value, grid_area = [], []
-    for start in range(0, family.size, _GRID_BATCH):
-        depths = family.control_depths(np.arange(start, min(family.size, start + _GRID_BATCH)))
-        value, area = evaluate(family, material, depths, **options)
-        grid_value.append(value)
-        grid_area.append(area)
-    grid_value, grid_area = np.concatenate(grid_value), np.concatenate(grid_area)
+    if grid is None:
+        grid_value, grid_area = _grid_evaluation(family, material, options)
+    else:
+        grid_value, grid_area = (np.asarray(values, dtype=float) for values in grid)
+        if grid_value.shape != (family.size,) or grid_area.shape != (family.size,):
+            raise ValueError(
+                f"grid: expected the objective and the area of all {family.size} members, "
+                f"got shapes {grid_value.shape} and {grid_area.shape}"
+            )
     feasible = np.isfinite(grid_value)
     if area_budget is not None:
         feasible &= grid_area <= area_budget

@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from terradyn.design.families import FootpadFamily, default_family
-from terradyn.design.optimisation import optimize
+from terradyn.design.optimisation import grid_objective, optimize
 from terradyn.design.ranking import column, pareto_front, rows_at_angle
 from terradyn.design.shape_classes import ClassRule, shape_classes
 from terradyn.design.sweeps import DEFAULT_INTRUSION_ANGLES, SweepSpec, check_folder, sweep
@@ -377,10 +377,12 @@ def _shadowless_sweep(spec):
 
 def _optimise(spec, table):
     """The optimisation past the grid: the largest Fz at each angle with a contact
-    area at most the grid's median; ``{gamma_deg: OptimizationResult}``."""
+    area at most the grid's median; ``{gamma_deg: OptimizationResult}``.  The
+    grid's objective is read from the sweep table (same kernel, same numbers)."""
     budget = float(np.median(column(table, "area_m2")))
     best = {}
     for gamma, gamma_deg in zip(spec.intrusion_angles, spec.intrusion_angles_deg, strict=True):
+        grid = grid_objective(table, intrusion_angles=(float(gamma),), size=spec.family.size)
         best[gamma_deg] = optimize(
             spec.family,
             spec.material,
@@ -391,6 +393,7 @@ def _optimise(spec, table):
             n_depths=spec.n_depths,
             seed=0,
             max_iterations=60,
+            grid=grid,
         )
     return best
 
