@@ -23,6 +23,7 @@ from terradyn.checks import SolverError, check_choice
 from terradyn.design.families import FootpadFamily
 from terradyn.design.kernel import submersion_of, translation_force_curves
 from terradyn.design.ranking import column, rows_at_angle
+from terradyn.geometry.elements import Elements
 from terradyn.kinematics import direction_from_intrusion_angle
 
 __all__ = ["METRICS", "OptimizationResult", "evaluate", "grid_objective", "optimize"]
@@ -89,7 +90,20 @@ def contact_area(family, free_depths, *, max_depth=0.05):
     """Contact area of each shape at the final depth [m^2], shape (B,): the
     bottom-curve elements whose centres are below the surface.  Geometry
     only: no force is computed."""
-    body = family.elements_from_depths(free_depths)
+    return _contact_area(family, family.elements_from_depths(free_depths), max_depth)
+
+
+def _members(body, index):
+    """The bodies ``index`` of a batch of 2D elements (the geometry of each shape
+    does not depend on the batch it was built in)."""
+    return Elements(
+        body.centres[index], body.normals[index], body.areas[index],
+        corners=body.corners[index], width=body.width, closed=body.closed,
+    )  # fmt: skip
+
+
+def _contact_area(family, body, max_depth):
+    """:func:`contact_area` of built elements."""
     heights = body.centres[..., 1] - body.lowest_height()[..., None]
     bottom = np.arange(body.count) < family.n_elements
     return np.sum(body.areas * ((heights < float(max_depth)) & bottom), axis=1)
@@ -122,7 +136,14 @@ def evaluate(
         Contact area (bottom curve below the surface at the final depth) [m^2].
     """
     check_choice(metric, METRICS, "metric")
-    body = family.elements_from_depths(free_depths)
+    return _evaluate_body(
+        family, material, family.elements_from_depths(free_depths),
+        intrusion_angles=intrusion_angles, max_depth=max_depth, n_depths=n_depths, metric=metric,
+    )  # fmt: skip
+
+
+def _evaluate_body(family, material, body, *, intrusion_angles, max_depth, n_depths, metric):
+    """:func:`evaluate` of built elements."""
     depths = np.linspace(0.0, float(max_depth), int(n_depths))
     bottom = np.arange(body.count) < family.n_elements
     values = []
@@ -308,19 +329,30 @@ def optimize(
     grid_index = int(np.argmax(np.where(feasible, grid_value, -np.inf))) if feasible.any() else -1
 
     counter = {"evaluations": 0}
+    built = {}  # the last population's elements: SciPy asks for the constraint of a
+    # generation, then the objective of its feasible members, which reuse them
+
+    def body_of(x):
+        population = np.atleast_2d(np.asarray(x, dtype=float).T)
+        rows = built.get("rows", {})
+        index = [rows.get(row.tobytes()) for row in population]
+        if None in index:
+            body = family.elements_from_depths(population)
+            built.update(body=body, rows={row.tobytes(): i for i, row in enumerate(population)})
+            return body
+        return _members(built["body"], np.asarray(index, dtype=np.int64))
 
     def objective(x):  # x: (n_free, S) or (n_free,)
-        population = np.atleast_2d(np.asarray(x).T)
-        counter["evaluations"] += len(population)
-        value, _ = evaluate(family, material, population, **options)
+        body = body_of(x)
+        counter["evaluations"] += body.centres.shape[0]
+        value, _ = _evaluate_body(family, material, body, **options)
         return -value if np.ndim(x) > 1 else -float(value[0])
 
     constraints = ()
     if area_budget is not None:
 
         def area_of(x):  # geometry only: no second force evaluation per generation
-            population = np.atleast_2d(np.asarray(x).T)
-            area = contact_area(family, population, max_depth=max_depth)
+            area = _contact_area(family, body_of(x), max_depth)
             return area[None, :] if np.ndim(x) > 1 else area[:1]
 
         constraints = (NonlinearConstraint(area_of, -np.inf, area_budget),)
