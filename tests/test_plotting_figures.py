@@ -151,7 +151,7 @@ def calls(fitted, study_columns):
         "plot_scaled_coefficients": axes(), "plot_validation": axes(),
         "plot_shapes": axes(1, 3), "plot_intrusion": axes(), "plot_force_depth": axes(),
         "plot_force_vs_area": axes(3, 1), "plot_stress_vs_area": axes(),
-        "plot_gallery": axes(2, 2), "plot_material_comparison": axes(),
+        "plot_gallery": axes(2, 1), "plot_material_comparison": axes(),
         "plot_winner_blend": axes(), "plot_slip_sweep": axes(1, 2),
         "plot_cycle_force": axes(), "plot_cycle_moment": axes(), "plot_cycle_power": axes(),
         "cycle_figure": axes(1, 3), "plot_touchdown": axes(1, 3),

@@ -114,22 +114,30 @@ def _shape_names(family, shapes, values, chosen, rows):
     return names
 
 
-def _strip(ax, family, indices, names, colour, *, scale=True):
-    """Shapes drawn side by side in one axis at one scale, named, with a 1 cm bar."""
+def _strip(ax, family, indices, names, colour, *, scale=True, slots=None, fontsize="x-small"):
+    """Shapes drawn side by side in one axis at one scale, named, with a 1 cm bar.
+
+    ``colour`` is one colour or one per shape; ``slots`` (default 0, 1, ...)
+    places shape ``j`` in slot ``slots[j]`` of ``max(slots) + 1`` (an empty
+    slot keeps the columns of strips drawn one under another aligned).
+    """
     gap = 0.25 * family.length * _CM
     step = family.length * _CM + gap
+    slots = range(len(indices)) if slots is None else slots
+    colours = [colour] * len(indices) if isinstance(colour, str) else list(colour)
     lines = []
-    for j, (index, name) in enumerate(zip(indices, names, strict=True)):
-        lines.append(_draw_shape(ax, family, index, colour=colour, offset=(j * step / _CM, 0.0)))
+    for slot, index, name, tint in zip(slots, indices, names, colours, strict=True):
+        lines.append(_draw_shape(ax, family, index, colour=tint, offset=(slot * step / _CM, 0.0)))
         ax.text(
-            j * step + family.length * _CM / 2, 0.25, name.replace(" = ", "\n= "),
-            ha="center", va="bottom", fontsize="x-small",
+            slot * step + family.length * _CM / 2, 0.25, name.replace(" = ", "\n= "),
+            ha="center", va="bottom", fontsize=fontsize,
         )  # fmt: skip
     bottom = -family.depth * _CM
     if scale:
         lines.append(_scale_bar(ax, 0.0, bottom - 0.35))
     ax.set_aspect("equal")
-    ax.set_xlim(-0.3, max(len(indices), 1) * step - gap + 0.3)
+    count = max(slots, default=-1) + 1
+    ax.set_xlim(-0.3, max(count, 1) * step - gap + 0.3)
     ax.set_ylim(bottom - 1.0, 1.2)
     _bare(ax)
     return lines
@@ -452,7 +460,9 @@ def plot_gallery(columns, family, *, rows, k=3, axes=None, kind="page"):
 
     One row per angle and measure (force, stress); in each row the ``k``
     best (green) then the ``k`` worst (red), all at one scale (the 1 cm
-    bar), each titled with its shape and value.
+    bar), each named with its shape and value.  A row is one axes with the
+    shapes side by side (36 axes of one shape each cost most of the drawing
+    time: matplotlib lays out every axes, drawn or not).
 
     ``columns`` holds ``"shape"``, ``"fz_N"`` and ``"stress_Pa"`` as arrays;
     ``rows`` maps each intrusion angle [deg] to the indices of its rows.
@@ -460,47 +470,32 @@ def plot_gallery(columns, family, *, rows, k=3, axes=None, kind="page"):
     Returns
     -------
     terradyn.plotting.style.Drawn
-        ``axes`` of shape (2 x angles, 2 k); ``artists``: ``"<gamma> <measure>"``
-        (the outlines of that row).
+        ``axes`` of shape (2 x angles, 1); ``artists``: ``"<gamma> <measure>"``
+        (the outlines of that row, with the 1 cm scale bar last).
     """
     gammas_deg = list(rows)
     measures = (("fz_N", "force", "N", 1.0), ("stress_Pa", "stress", "kPa", 1e3))
     grid = style.axes_for(
-        axes, kind=kind, nrows=2 * len(gammas_deg), ncols=2 * k,
-        height=1.15 * 2 * len(gammas_deg),
+        axes, kind=kind, nrows=2 * len(gammas_deg), ncols=1, height=1.15 * 2 * len(gammas_deg),
     )  # fmt: skip
     shapes = np.asarray(columns["shape"])
     artists = {}
     for g_index, gamma_deg in enumerate(gammas_deg):
         rows_at = np.asarray(rows[gamma_deg])
         for m_index, (name, measure, unit, scale) in enumerate(measures):
-            r = 2 * g_index + m_index
+            ax = grid[2 * g_index + m_index, 0]
             values = np.asarray(columns[name])
             best, worst = _ends(rows_at, values, k)
-            drawn = []
-            for j in range(2 * k):
-                ax = grid[r, j]
-                chosen = best if j < k else worst
-                place = j if j < k else j - k
-                if place >= len(chosen):
-                    ax.axis("off")
-                    continue
-                index = int(shapes[chosen[place]])
-                colour = _BEST if j < k else _WORST
-                drawn.append(_draw_shape(ax, family, index, colour=colour))
-                ax.set_aspect("equal")
-                ax.set_xlim(-0.3, family.length * _CM + 0.3)
-                ax.set_ylim(-family.depth * _CM - 0.9, 0.4)
-                _bare(ax)
-                ax.set_title(
-                    f"#{index}: {style.format_value(values[chosen[place]] / scale, unit)}",
-                    fontsize="small",
-                )
-                if j == 0:
-                    ax.set_ylabel(f"{gamma_deg:g}°, {measure}", fontsize="small")
-                    ax.yaxis.label.set_visible(True)
-                    drawn.append(_scale_bar(ax, 0.0, -family.depth * _CM - 0.3))
-            artists[f"{gamma_deg:g} {measure}"] = drawn
+            chosen = [*best, *worst]
+            artists[f"{gamma_deg:g} {measure}"] = _strip(
+                ax, family, [int(shapes[r]) for r in chosen],
+                [f"#{int(shapes[r])}: {style.format_value(values[r] / scale, unit)}"
+                 for r in chosen],
+                [_BEST] * len(best) + [_WORST] * len(worst),
+                slots=[*range(len(best)), *(k + j for j in range(len(worst)))],
+                fontsize="small",
+            )  # fmt: skip
+            ax.set_ylabel(f"{gamma_deg:g}°, {measure}", fontsize="small")
     if axes is None:
         grid[0, 0].figure.suptitle(
             f"Gallery: the {k} best (green) and {k} worst (red) shapes per angle, by force "
