@@ -77,3 +77,30 @@ def test_figure_jobs_are_served_and_their_errors_raised_here(tmp_path):
         assert drawer.wait() == ["curves"]
     assert draw_figures(jobs, here) == ["curves"]
     assert (there / "curves.png").read_bytes() == (here / "curves.png").read_bytes()
+
+
+def test_both_processes_draw_from_one_queue_in_the_order_submitted(tmp_path):
+    """Jobs submitted in two rounds are all drawn, whoever takes them (the second
+    process, served in a thread here, or this one at wait()); wait() names them in
+    the order submitted; a stopped second process leaves every job to this one."""
+    import multiprocessing.dummy
+
+    depths = np.linspace(0, 0.05, 11)
+    jobs = [
+        (f"curve{i}", "plot_force_depth", ({"a": (depths, -depths, (i + 1) * depths)},),
+         {"intrusion_angle": 0.5})
+        for i in range(4)
+    ]  # fmt: skip
+    with FigureProcess(context=multiprocessing.dummy) as drawer:
+        drawer.submit(jobs[:3], tmp_path)
+        drawer.submit(jobs[3:], tmp_path)
+        assert drawer.wait() == [name for name, *_ in jobs]
+        assert drawer.wait() == []  # nothing left over
+        drawer.abort()  # no second process any more: this one draws
+        drawer.submit(jobs[:1], tmp_path / "again")
+        (tmp_path / "again").mkdir()
+        assert drawer.wait() == ["curve0"]
+    for name, *_ in jobs:
+        assert (tmp_path / f"{name}.png").stat().st_size > 0
+    again = (tmp_path / "again" / "curve0.png").read_bytes()
+    assert again == (tmp_path / "curve0.png").read_bytes()

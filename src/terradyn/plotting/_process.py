@@ -1,31 +1,44 @@
-"""Figures drawn in this process or in a second one (the study's figures).
+"""Figures drawn by this process and a second one, from one queue of jobs.
 
-A figure job is a list of ``(name, function, args, kwargs)``: ``function`` is
-the name of a function of :mod:`terradyn.plotting.design` that returns a
-figure, saved as ``<folder>/<name>.png`` by its ``save_figure``.  The same
-code draws the figures in either place, so the files are the same.
+A figure job is ``(name, function, args, kwargs)``: ``function`` is the name
+of a function of :mod:`terradyn.plotting.design` that returns a figure, saved
+as ``<folder>/<name>.png`` by its ``save_figure``.  The same code draws a
+figure in either process, so the files are the same.
 
-:class:`FigureProcess` draws them in a second process (``spawn``: a fresh
+:class:`FigureProcess` starts a second process (``spawn``: a fresh
 interpreter, safe whatever threads this one runs; it imports the core of
-terradyn, :mod:`terradyn.plotting.design` and matplotlib, about 0.8 s,
-then waits for jobs).  The study starts it before its sweeps and hands the
-figures over once the tables exist; ``terradyn study`` then runs the
-optimiser and the third sweep while the figures are drawn (on a 2-core
-machine the wall time drops by the figures' share, about 3 s of 9).  The
-command line uses it; library callers of
+terradyn, :mod:`terradyn.plotting.design` and matplotlib, about 0.8 s, then
+takes jobs).  Jobs go into one queue as soon as their data exist
+(:meth:`FigureProcess.submit`); the second process takes them one at a time
+while this one computes, and :meth:`FigureProcess.wait` makes this process
+draw whatever is still queued before waiting for the job the second process
+is drawing.  The study submits the figures of its main table right after
+the main sweep, so they are drawn during the comparison sweep, the findings
+and the optimiser; once those are done, both processes draw.  Jobs are
+submitted in the order they should start (the slowest first, so that the
+two processes finish together).
+
+The command line uses it; library callers of
 :func:`terradyn.study.runner.run_study` draw in their own process unless
 they ask (``figure_process=True``), since a spawned process imports the
 caller's ``__main__`` module, which a script without an
 ``if __name__ == "__main__"`` guard would run again.  When the second
-process cannot be started or dies, the jobs are drawn here.
+process cannot be started or dies, or a job cannot be pickled, its jobs are
+drawn here.
 """
 
 from __future__ import annotations
 
+import os
+import pickle
+import queue
 import traceback
 from pathlib import Path
 
-__all__ = ["FigureProcess", "draw_figures"]
+__all__ = ["FigureProcess", "FigureProcessError", "draw_figures"]
+
+#: how often [s] wait() looks whether the second process is still alive
+_POLL_S = 0.2
 
 
 def draw_figures(jobs, folder):
@@ -39,34 +52,37 @@ def draw_figures(jobs, folder):
     return [name for name, *_ in jobs]
 
 
-def _serve(connection):
-    """The second process: import the plotting stack, then draw each job sent
-    until None comes (or the pipe closes).  Ctrl-C is left to the first process,
-    which stops this one."""
+def _serve(jobs, results):
+    """The second process: import the plotting stack, then draw each job taken
+    from ``jobs`` until None comes, putting ``(number, status, value)`` into
+    ``results``.  Ctrl-C is left to the first process, which stops this one."""
     import signal
     import threading
 
-    if threading.current_thread() is threading.main_thread():
+    own_process = threading.current_thread() is threading.main_thread()
+    if own_process:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
     from terradyn.plotting import design as figures_module
 
     figures_module._pyplot()  # the import that takes the time, done ahead
     while True:
-        try:
-            message = connection.recv()
-        except EOFError:
-            return
+        message = jobs.get()
         if message is None:
+            if own_process:  # every file is written and every reply sent: skip the
+                results.close()  # interpreter's teardown of matplotlib (0.5 s, measured)
+                results.join_thread()
+                os._exit(0)
             return
-        jobs, folder = message
+        number, payload = message
         try:
-            reply = ("ok", draw_figures(jobs, folder))
-        except BaseException as error:  # sent back and raised in the study
-            reply = ("error", (error, traceback.format_exc()))
+            job, folder = pickle.loads(payload)
+            reply = (number, "ok", draw_figures([job], folder))
+        except BaseException as error:  # sent back and raised in the first process
+            reply = (number, "error", (error, traceback.format_exc()))
         try:
-            connection.send(reply)
+            results.put(pickle.dumps(reply))
         except Exception:  # an exception that cannot be pickled: send its text
-            connection.send(("error", (None, reply[1][1])))
+            results.put(pickle.dumps((number, "error", (None, reply[2][1]))))
 
 
 class FigureProcessError(RuntimeError):
@@ -74,71 +90,89 @@ class FigureProcessError(RuntimeError):
 
 
 class FigureProcess:
-    """A second process that draws figure jobs (module notes).
+    """Draw figure jobs in a second process and in this one (module notes).
 
-    ``submit(jobs, folder)`` hands a job over and returns at once; ``wait()``
-    returns the names drawn, raising the figure's own exception if drawing
-    failed there.  When the process cannot be started or dies, the jobs are
-    drawn in this process instead, at ``wait()``.  Use as a context manager:
+    ``submit(jobs, folder)`` queues jobs and returns at once; ``wait()`` draws
+    the jobs still queued here, waits for the second process's, and returns
+    the names drawn since the last ``wait()`` in the order submitted, raising
+    a figure's own exception if drawing failed.  Use as a context manager:
     leaving it stops the process.  ``context``: a multiprocessing context
     (default ``spawn``; ``multiprocessing.dummy`` serves the jobs in a thread).
     """
 
     def __init__(self, *, context=None):
-        self._pending = None
         self._process = None
+        self._submitted = {}  # number -> (job, folder), since the last wait()
+        self._count = 0
         try:
             import multiprocessing
 
             if context is None:
                 context = multiprocessing.get_context("spawn")
-            self._connection, child = context.Pipe()
-            self._process = context.Process(target=_serve, args=(child,))
+            self._jobs, self._results = context.Queue(), context.Queue()
+            self._process = context.Process(target=_serve, args=(self._jobs, self._results))
             self._process.daemon = True
             self._process.start()
-            child.close()
         except Exception:  # no second process here: draw in this one
             self._process = None
 
     def submit(self, jobs, folder):
-        """Hand ``jobs`` over to be drawn into ``folder``; returns at once."""
-        if self._pending is not None:
-            raise RuntimeError("FigureProcess: wait() for the previous job first")
-        self._pending = (list(jobs), Path(folder), False)
-        if self._process is not None:
+        """Queue ``jobs`` to be drawn into ``folder``; returns at once."""
+        for job in jobs:
+            number, self._count = self._count, self._count + 1
+            self._submitted[number] = (job, Path(folder))
+            if self._process is None:
+                continue
             try:
-                self._connection.send((self._pending[0], self._pending[1]))
-                self._pending = (*self._pending[:2], True)
-            except Exception:  # the process is gone (or a job does not pickle)
-                self._stop(terminate=True)
+                payload = pickle.dumps((job, Path(folder)))
+            except Exception:  # drawn here at wait()
+                continue
+            self._jobs.put((number, payload))
 
     def wait(self):
-        """The names drawn by the job submitted last (drawn here if need be)."""
-        if self._pending is None:
-            return []
-        jobs, folder, sent = self._pending
-        self._pending = None
-        if sent:
+        """Draw what is still queued here, then wait for the second process;
+        the names drawn since the last ``wait()``, in the order submitted."""
+        submitted, self._submitted = self._submitted, {}
+        done = {}
+        if self._process is not None:
+            while True:  # what the second process has not taken yet
+                try:  # a short timeout: the second process may hold the queue's lock a moment
+                    number, _ = self._jobs.get(timeout=0.05)
+                except queue.Empty:
+                    break
+                done[number] = _draw_here(submitted[number])
+            self._collect(submitted, done)
+        for number in sorted(set(submitted) - set(done)):  # no second process, or it died
+            done[number] = _draw_here(submitted[number])
+        return [done[number] for number in sorted(done)]
+
+    def _collect(self, submitted, done):
+        """Results of the second process until every job is done; a job it
+        was drawing when it died is left to the caller."""
+        while len(done) < len(submitted):
             try:
-                status, value = self._connection.recv()
-            except (EOFError, OSError):  # the process died: draw here
-                self._stop(terminate=True)
-            else:
-                if status == "ok":
-                    return value
-                error, text = value
-                if error is None:
-                    raise FigureProcessError(text)
-                raise error from FigureProcessError(text)
-        return draw_figures(jobs, folder)
+                number, status, value = pickle.loads(self._results.get(timeout=_POLL_S))
+            except queue.Empty:
+                if not self._process.is_alive():
+                    self._stop(terminate=True)
+                    return
+                continue
+            if status == "ok":
+                done[number] = value[0]
+                continue
+            error, text = value
+            if error is None:
+                raise FigureProcessError(text)
+            raise error from FigureProcessError(text)
 
     def _stop(self, *, terminate=False):
         process, self._process = self._process, None
         if process is None:
             return
+        terminate = terminate and hasattr(process, "terminate")  # a thread ends on None
         if not terminate:
             try:
-                self._connection.send(None)
+                self._jobs.put(None)
             except Exception:
                 terminate = True
         if not terminate:
@@ -146,15 +180,21 @@ class FigureProcess:
         if process.is_alive():
             process.terminate()
             process.join(timeout=5)
-        self._connection.close()
+        for channel in (self._jobs, self._results):
+            close = getattr(channel, "close", None)
+            if close is not None:
+                close()
+            cancel = getattr(channel, "cancel_join_thread", None)
+            if cancel is not None and terminate:
+                cancel()
 
     def close(self):
-        """Stop the process once it has finished its job."""
+        """Stop the process once it has finished its jobs."""
         self._stop()
 
     def abort(self):
         """Stop the process now (a job it is drawing is dropped)."""
-        self._pending = None
+        self._submitted = {}
         self._stop(terminate=True)
 
     def __enter__(self):
@@ -163,3 +203,8 @@ class FigureProcess:
     def __exit__(self, kind, value, trace):
         self._stop(terminate=kind is not None)
         return False
+
+
+def _draw_here(entry):
+    job, folder = entry
+    return draw_figures([job], folder)[0]

@@ -63,6 +63,17 @@ FIGURE_NAMES = (
     "gallery",
     "materials",
 )
+#: the order in which the figure process starts them: slowest first (measured)
+DRAWING_ORDER = (
+    "force_vs_area",
+    "laws",
+    "stress_vs_area",
+    "materials",
+    "gallery",
+    "sample_shapes",
+    "force_depth",
+    "intrusion",
+)
 #: the figure that ``robustness=True`` adds
 ROBUSTNESS_FIGURE_NAMES = ("winner_blend",)
 SUMMARY_NAMES = ("summary.md", "report.html")
@@ -171,10 +182,12 @@ def run_study(
         ``progress(stage, done, total)``; stages are "sweep", "comparison"
         (and "robustness").
     figure_process : bool
-        Draw the figures in a second process, while the optimiser and the
-        third sweep run here (:mod:`terradyn.plotting._process`; the same
-        files).  ``terradyn study`` does; off by default, since a spawned
-        process imports the caller's ``__main__`` module.
+        Draw the figures in a second process from the end of the main sweep
+        on, while the comparison and third sweeps, the findings and the
+        optimiser run here; then both processes draw what is left
+        (:mod:`terradyn.plotting._process`; the same files).  ``terradyn
+        study`` does; off by default, since a spawned process imports the
+        caller's ``__main__`` module.
 
     Returns
     -------
@@ -215,25 +228,38 @@ def run_study(
     drawer = FigureProcess() if figure_process else None  # imports matplotlib meanwhile
     try:
         start = time.perf_counter()
-        main, other = _run_sweeps(
-            spec, other_spec, directory, comparison_dir, workers=workers, scheduler=scheduler,
-            stage=stage,
-        )  # fmt: skip
+        main = sweep(
+            spec, output=directory, workers=workers, scheduler=scheduler, progress=stage("sweep")
+        )
         sweeps_s = time.perf_counter() - start
-        table, other_table = main.table, other.table
+        table = main.table
         gammas_list = [float(g) for g in np.round(np.degrees(gammas), 9)]
         figure_dir = directory / "figures"
+        # the folder exists now (a sweep refuses a non-empty folder it did not write)
         with output_folder(figure_dir, command="study") as temporary:
             try:
                 figures_start = time.perf_counter()
-                jobs = _figure_jobs(spec, table, other_table, other_material, k=k)
-                if drawer is not None:
-                    drawer.submit(jobs, temporary)  # drawn there while the rest runs here
+                jobs = _figure_jobs(spec, table, other_material, k=k)
+                if drawer is not None:  # drawn there during the rest of the study
+                    drawer.submit(_slowest_first(jobs), temporary)
                 figures_s = time.perf_counter() - figures_start
 
                 start = time.perf_counter()
+                other = sweep(
+                    other_spec, output=comparison_dir, workers=workers, scheduler=scheduler,
+                    progress=stage("comparison"),
+                )  # fmt: skip
+                other_table = other.table
                 shadowless = _shadowless_sweep(spec)
                 timings["sweeps_s"] = sweeps_s + time.perf_counter() - start
+
+                figures_start = time.perf_counter()
+                comparison_jobs = _comparison_figure_jobs(spec, table, other_table, other_material)
+                if drawer is not None:
+                    drawer.submit(comparison_jobs, temporary)
+                jobs += comparison_jobs
+                figures_s += time.perf_counter() - figures_start
+
                 findings, classes, other_classes, robust, best = _analyse(
                     spec, table, other_table, shadowless.table, other_material, gammas=gammas,
                     robustness=robustness, run_optimizer=run_optimizer, workers=workers,
@@ -244,18 +270,17 @@ def run_study(
                 blend_jobs = _robustness_jobs(robust)
                 if drawer is None:
                     draw_figures(jobs + blend_jobs, temporary)
-                else:
+                else:  # both processes draw what is left
+                    drawer.submit(blend_jobs, temporary)
                     drawer.wait()
-                    if blend_jobs:
-                        drawer.submit(blend_jobs, temporary)
-                        drawer.wait()
                 jobs += blend_jobs
                 figures_s += time.perf_counter() - figures_start
             except BaseException:  # stop drawing before the folder is cleaned up
                 if drawer is not None:
                     drawer.abort()
                 raise
-        paths = {name: figure_dir / f"{name}.png" for name, *_ in jobs}
+        drawn = {name for name, *_ in jobs}
+        paths = {name: figure_dir / f"{name}.png" for name in figure_names if name in drawn}
         timings["figures_s"] = figures_s
     finally:
         if drawer is not None:
@@ -343,22 +368,6 @@ def _analyse(spec, table, other_table, shadowless, other_material, *, gammas, ro
     return findings, classes, other_classes, robust, best
 
 
-def _run_sweeps(spec, other_spec, directory, comparison_dir, *, workers, scheduler, stage):
-    """The study's two stored sweeps: the main law and the comparison law, into
-    their folders."""
-    main = sweep(
-        spec, output=directory, workers=workers, scheduler=scheduler, progress=stage("sweep")
-    )
-    other = sweep(
-        other_spec,
-        output=comparison_dir,
-        workers=workers,
-        scheduler=scheduler,
-        progress=stage("comparison"),
-    )
-    return main, other
-
-
 def _shadowless_sweep(spec):
     """The study's third sweep: the main law without shadowing at the extreme
     angles (in memory)."""
@@ -424,11 +433,17 @@ def _force_curves(spec, samples, labels, intrusion_angle):
     return curves, bands
 
 
-def _figure_jobs(spec, table, other_table, other_material, *, k):
-    """The study's figures as jobs of :mod:`terradyn.plotting._process`
-    (name, plotting function, arguments), in :data:`FIGURE_NAMES` order.  The
-    figures take plain arrays: plotting sits below the study and knows no
-    table."""
+def _slowest_first(jobs):
+    """``jobs`` in :data:`DRAWING_ORDER` (two processes drawing from one queue
+    finish together when the slow figures start first)."""
+    return sorted(jobs, key=lambda job: DRAWING_ORDER.index(job[0]))
+
+
+def _figure_jobs(spec, table, other_material, *, k):
+    """The study's figures of the main table (all but ``materials``) as jobs of
+    :mod:`terradyn.plotting._process` (name, plotting function, arguments), in
+    :data:`FIGURE_NAMES` order.  The figures take plain arrays: plotting sits
+    below the study and knows no table."""
     family, main_material = spec.family, spec.material
     gammas_list = [float(g) for g in np.round(spec.intrusion_angles_deg, 9)]
     samples = _sample_shapes(table, family)
@@ -444,12 +459,6 @@ def _figure_jobs(spec, table, other_table, other_material, *, k):
         gamma_deg: pareto_front(table, intrusion_angle=np.radians(gamma_deg), force="fz_N")
         for gamma_deg in gammas_list
     }
-    other_fz = column(other_table, "fz_N")
-    pairs = {
-        gamma_deg: (columns["fz_N"][rows[gamma_deg]], other_fz[_rows(other_table, gamma_deg)])
-        for gamma_deg in gammas_list
-    }
-    names = (main_material.name, other_material.name)
     jobs = [
         (
             "laws",
@@ -478,10 +487,22 @@ def _figure_jobs(spec, table, other_table, other_material, *, k):
         ),
         ("stress_vs_area", "plot_stress_vs_area", (columns,), {"rows": rows, "k": k}),
         ("gallery", "plot_gallery", (columns, family), {"rows": rows, "k": k}),
-        ("materials", "plot_material_comparison", (pairs,), {"names": names}),
     ]
-    assert tuple(name for name, *_ in jobs) == FIGURE_NAMES
+    assert tuple(name for name, *_ in jobs) == FIGURE_NAMES[:-1]
     return jobs
+
+
+def _comparison_figure_jobs(spec, table, other_table, other_material):
+    """The figure of both tables (``materials``: Fz of every shape under the two
+    laws), as a job list."""
+    gammas_list = [float(g) for g in np.round(spec.intrusion_angles_deg, 9)]
+    fz, other_fz = column(table, "fz_N"), column(other_table, "fz_N")
+    pairs = {
+        gamma_deg: (fz[_rows(table, gamma_deg)], other_fz[_rows(other_table, gamma_deg)])
+        for gamma_deg in gammas_list
+    }
+    names = (spec.material.name, other_material.name)
+    return [("materials", "plot_material_comparison", (pairs,), {"names": names})]
 
 
 def _robustness_jobs(robust):
