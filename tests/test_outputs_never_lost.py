@@ -178,6 +178,10 @@ def test_a_report_never_replaces_a_file_terradyn_did_not_write(tmp_path, capsys)
     (folder / "scaled_coefficients.csv").unlink()
     (folder / "notes.txt").write_text("mine")
     assert main(["compare", "li2013-generic", "glass-beads", "-o", str(folder)]) == 0
+    from terradyn.cli.commands.compare import REPORT_FILES
+
+    written = {p.name for p in folder.iterdir()} - {MARKER_NAME, "notes.txt"}
+    assert written == set(REPORT_FILES)  # the names checked before drawing are those written
     assert main(["compare", "li2013-generic", "poppy-cp", "-o", str(folder)]) == 0  # its own
     assert (folder / "notes.txt").read_text() == "mine"
 
@@ -235,7 +239,18 @@ def test_a_killed_fit_report_leaves_no_temporary_after_the_next_run(tmp_path, ca
     assert main(fit) == 0, capsys.readouterr().err
     hidden = [str(p) for p in tmp_path.rglob(".*") if p.name != MARKER_NAME]
     assert hidden == []
-    assert (tmp_path / "rep" / "alpha_table.csv").is_file()
+    from terradyn.cli.commands.fit import REPORT_FILES
+
+    written = {p.name for p in (tmp_path / "rep").iterdir()} - {MARKER_NAME}
+    assert written == set(REPORT_FILES)  # the names checked before the fit are those written
+    (tmp_path / "rep" / "mine.txt").write_text("mine")
+    (tmp_path / "rep" / "residuals.png").unlink()
+    (tmp_path / "rep" / "residuals.png").write_bytes(b"mine")  # not terradyn's any more
+    marker = tmp_path / "rep" / MARKER_NAME
+    marker.write_text(marker.read_text().replace("residuals.png", "elsewhere.png"))
+    assert main(fit) == 2
+    assert "residuals.png" in _one_error(capsys)
+    assert (tmp_path / "rep" / "residuals.png").read_bytes() == b"mine"
 
 
 def test_land_refuses_an_output_that_is_its_input(tmp_path, capsys):

@@ -9,7 +9,10 @@ from terradyn import materials
 from terradyn.cli.lawarg import material_input, report_folder
 from terradyn.cli.options import DefaultsHelpFormatter
 from terradyn.fitting.compare import horizontal_vertical_ratio, scaled_coefficients
-from terradyn.io.outputs import check_outputs
+from terradyn.io.outputs import check_outputs, check_replaceable
+
+#: the files of ``-o DIR``: the table, the law maps, the law shapes, the coefficients
+REPORT_FILES = ("scaled_coefficients.csv", "law_maps.png", "law_shapes.png", "coefficients.png")
 
 
 def register(subparsers):
@@ -53,6 +56,8 @@ def run(args):
             "second MATERIAL": material_input(args.second),
         },
     )
+    if args.output:  # refused before any figure is drawn
+        check_replaceable(args.output, REPORT_FILES, option="-o/--output")
     first = materials.resolve(args.first, argument="first MATERIAL")
     second = materials.resolve(args.second, argument="second MATERIAL")
     text = _table(first, second)
@@ -60,17 +65,12 @@ def run(args):
         from terradyn.plotting import fitting as figures
         from terradyn.plotting._backend import save
 
+        table, maps, shapes, coefficients = REPORT_FILES
         with report_folder(args.output, command="compare", option="-o/--output") as folder:
-            (folder / "scaled_coefficients.csv").write_text(text, encoding="utf-8")
-            save(figures.plot_law_comparison(first, second).figure, folder / "law_maps.png")
-            save(
-                figures.plot_law_comparison(first, second, mode="shape").figure,
-                folder / "law_shapes.png",
-            )
-            save(
-                figures.plot_scaled_coefficients([first, second]).figure,
-                folder / "coefficients.png",
-            )
+            (folder / table).write_text(text, encoding="utf-8")
+            save(figures.plot_law_comparison(first, second).figure, folder / maps)
+            save(figures.plot_law_comparison(first, second, mode="shape").figure, folder / shapes)
+            save(figures.plot_scaled_coefficients([first, second]).figure, folder / coefficients)
     for material in (first, second):
         print(
             f"{material.name}: alpha_x(90,0)/alpha_z(0,90) = "

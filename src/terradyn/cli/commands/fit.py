@@ -19,7 +19,20 @@ from terradyn.fitting.processing import (
     DEFAULT_STEADY_FRACTION,
     INTERCEPTS,
 )
-from terradyn.io.outputs import check_outputs
+from terradyn.io.outputs import check_outputs, check_replaceable
+
+#: the files of ``--report DIR``, in the order written
+REPORT_FILES = (
+    "alpha_table.csv",
+    "fit_summary.txt",
+    "trials.csv",
+    "provenance.json",
+    "raw_forces.png",
+    "stress_vs_depth.png",
+    "alpha_maps.png",
+    "residuals.png",
+    "coefficients.png",
+)
 
 
 def register(subparsers):
@@ -182,17 +195,19 @@ def _write_report(folder, data, table, fit, settings):
     from terradyn.plotting import fitting as figures
     from terradyn.plotting._backend import save
 
-    table.save(folder / "alpha_table.csv")
-    (folder / "fit_summary.txt").write_text(_summary(fit) + "\n", encoding="utf-8")
-    (folder / "trials.csv").write_text(_ledger_csv(table), encoding="utf-8")
-    (folder / "provenance.json").write_text(
+    names = dict(zip(("table", "summary", "trials", "provenance", "raw", "stress", "maps",
+                      "residuals", "coefficients"), REPORT_FILES, strict=True))  # fmt: skip
+    table.save(folder / names["table"])
+    (folder / names["summary"]).write_text(_summary(fit) + "\n", encoding="utf-8")
+    (folder / names["trials"]).write_text(_ledger_csv(table), encoding="utf-8")
+    (folder / names["provenance"]).write_text(
         json.dumps(dict(fit.material.provenance), indent=2) + "\n", encoding="utf-8"
     )
     plates = [t for t in data.plates() if not t.is_drag] or list(data.plates())
     # the trial shown: the first plate trial at the cell closest to beta = 0, gamma = 90 deg;
     # the stress figure shows up to four attack angles at its intrusion angle
     shown = min(plates, key=lambda t: (abs(t.attack_angle), abs(t.intrusion_angle - np.pi / 2)))
-    save(figures.plot_trial_forces(data, shown.trial_id).figure, folder / "raw_forces.png")
+    save(figures.plot_trial_forces(data, shown.trial_id).figure, folder / names["raw"])
     save(
         figures.plot_stress_lines(
             data,
@@ -200,11 +215,11 @@ def _write_report(folder, data, table, fit, settings):
             intrusion_angle=shown.intrusion_angle,
             **settings,
         ).figure,
-        folder / "stress_vs_depth.png",
+        folder / names["stress"],
     )
-    save(figures.plot_alpha_maps(table, fit.material).figure, folder / "alpha_maps.png")
-    save(figures.plot_residuals(fit).figure, folder / "residuals.png")
-    save(figures.plot_coefficients(fit).figure, folder / "coefficients.png")
+    save(figures.plot_alpha_maps(table, fit.material).figure, folder / names["maps"])
+    save(figures.plot_residuals(fit).figure, folder / names["residuals"])
+    save(figures.plot_coefficients(fit).figure, folder / names["coefficients"])
 
 
 def run(args):
@@ -212,6 +227,8 @@ def run(args):
     output = Path(args.output)
     if output.is_dir():
         raise ValueError(f"-o/--output: {output} is a folder; expected a .json file path")
+    if args.report and Path(args.report).is_dir():  # refused before the data are read
+        check_replaceable(args.report, REPORT_FILES, option="--report/-o")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", experiments.DroppedRowsWarning)
         data = experiments.read(args.data, nan=args.nan, require_rods=not args.no_rod)

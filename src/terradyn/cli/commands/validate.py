@@ -14,8 +14,11 @@ from terradyn.cli.options import DefaultsHelpFormatter
 from terradyn.conventions import CM
 from terradyn.experiments.curves import read_force_curve
 from terradyn.fitting.validation import validate_forces
-from terradyn.io.outputs import check_outputs
+from terradyn.io.outputs import check_outputs, check_replaceable
 from terradyn.io.shapes import read_points
+
+#: the files of ``-o DIR``: the prediction table and the figure
+REPORT_FILES = ("prediction.csv", "validation.png")
 
 
 def register(subparsers):
@@ -85,6 +88,8 @@ def run(args):
             "--shape-csv": args.shape_csv,
         },
     )
+    if args.output:  # refused before anything is computed
+        check_replaceable(args.output, REPORT_FILES, option="-o/--output")
     law = materials.resolve(args.material, argument="--material")
     body = _body(args)
     depth, force = read_force_curve(args.measured)
@@ -100,10 +105,11 @@ def run(args):
         from terradyn.plotting import fitting as figures
         from terradyn.plotting._backend import save
 
+        table, figure = REPORT_FILES
         with report_folder(args.output, command="validate", option="-o/--output") as folder:
-            (folder / "prediction.csv").write_text(_prediction_csv(result), encoding="utf-8")
+            (folder / table).write_text(_prediction_csv(result), encoding="utf-8")
             title = f"{args.measured} vs {law.name}, gamma = {args.intrusion_angle_deg:g} deg"
-            save(figures.plot_validation(result, title=title).figure, folder / "validation.png")
+            save(figures.plot_validation(result, title=title).figure, folder / figure)
     for name in ("fx", "fz"):
         print(
             f"{name}: RMSE = {result.rmse[name]:.4g} N, normalised error = "
