@@ -66,24 +66,19 @@ def test_validation_of_an_exact_and_a_scaled_curve(demo_powder):
         validate_forces(body, law, depth=depth, force=exact[:5], intrusion_angle=1.0)
 
 
-def test_figures_are_made_without_a_display(tmp_path, demo_powder, demo_grid_dataset):
+def test_figures_are_made_without_a_display(tmp_path, demo_grid_dataset):
+    """The one fitting figure no command draws: the stress lines of the drag trials
+    (gamma = 0).  Every other figure of :mod:`terradyn.plotting.fitting` is drawn in
+    its own figure and saved headless by the commands' tests (``fit --report``: trial
+    forces, stress lines at the report's angle, alpha maps, residuals, coefficients in
+    test_fitting_cli.py and test_fitting_trust.py; ``compare -o``: both law comparisons
+    and the scaled coefficients in test_fitting_cli.py), and into given axes by
+    test_plotting_figures.py."""
     from terradyn.plotting import fitting as figures
     from terradyn.plotting._backend import save
 
-    law, data = demo_powder, demo_grid_dataset
+    data = demo_grid_dataset
     table = td.fitting.alpha_table(data)
-    fit = td.fitting.fit_law(table, "li2013", bootstrap=20)
-    made = [
-        figures.plot_trial_forces(data, "b0_g90_r1"),
-        figures.plot_stress_lines(data, table, attack_angle=0.0, intrusion_angle=math.pi / 2),
-        figures.plot_stress_lines(data, table, attack_angle=0.0, intrusion_angle=0.0),
-        figures.plot_alpha_maps(table, fit.material),
-        figures.plot_residuals(fit),
-        figures.plot_coefficients(fit),
-        figures.plot_law_comparison(law, fit.material),
-        figures.plot_law_comparison(law, fit.material, mode="shape", resolution=11),
-        figures.plot_scaled_coefficients([law, fit.material]),
-    ]
-    for index, figure in enumerate(made):
-        path = save(figure.figure, tmp_path / f"f{index}.png")
-        assert path.stat().st_size > 1000
+    drawn = figures.plot_stress_lines(data, table, attack_angle=0.0, intrusion_angle=0.0)
+    path = save(drawn.figure, tmp_path / "drag_lines.png")
+    assert path.stat().st_size > 1000
