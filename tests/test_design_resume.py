@@ -115,9 +115,9 @@ def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path):
         "--intrusion-angles-deg",
         "20,45,90",
         "--chunk-size",
-        "4",
+        "16",
         "--no-progress",
-    ]  # 4^5 = 1024 shapes in 256 chunks
+    ]  # 4^5 = 1024 shapes in 64 chunks (each a file written atomically)
     env = dict(os.environ, PYTHONPATH=SRC)
     process = subprocess.Popen(
         command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
@@ -125,20 +125,20 @@ def test_killed_sweep_resumes_to_the_uninterrupted_table(tmp_path):
     chunks = folder / "chunks"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
-        if chunks.exists() and len(list(chunks.glob("chunk-*.parquet"))) >= 20:
+        if chunks.exists() and len(list(chunks.glob("chunk-*.parquet"))) >= 8:
             break
         time.sleep(0.005)
     process.send_signal(signal.SIGKILL)
     process.wait()
     finished = len(list(chunks.glob("chunk-*.parquet")))
-    assert 20 <= finished < 256, f"the sweep was not killed midway ({finished} chunks)"
+    assert 8 <= finished < 64, f"the sweep was not killed midway ({finished} chunks)"
     assert not (folder / "sweep.parquet").exists()
 
     family = FootpadFamily(levels=(0.005, 0.01, 0.02, 0.03))
     spec = SweepSpec(family, POWDER, intrusion_angles=np.radians([20, 45, 90]))
     resumed = sweep(spec, output=folder)
     assert resumed.chunks_skipped == finished  # chunk files appear whole (atomic writes)
-    assert resumed.chunks_computed + resumed.chunks_skipped == 256
+    assert resumed.chunks_computed + resumed.chunks_skipped == 64
     uninterrupted = sweep(spec, chunk_size=1024)
     assert resumed.table.equals(uninterrupted.table)
     assert pq.read_table(folder / "sweep.parquet").equals(uninterrupted.table)
