@@ -7,8 +7,9 @@ figure in either process, so the files are the same.
 
 :class:`FigureProcess` starts a second process (``spawn``: a fresh
 interpreter, safe whatever threads this one runs; it imports the core of
-terradyn, :mod:`terradyn.plotting.design` and matplotlib, about 0.8 s, then
-takes jobs).  Jobs go into one queue as soon as their data exist
+terradyn, :mod:`terradyn.plotting.design` and matplotlib, about 0.8 s, and
+loads the compiled law sum the law figures use, about 1 s, then takes jobs).
+Jobs go into one queue as soon as their data exist
 (:meth:`FigureProcess.submit`); the second process takes them one at a time
 while this one computes, and :meth:`FigureProcess.wait` makes this process
 draw whatever is still queued before waiting for the job the second process
@@ -64,7 +65,7 @@ def _serve(jobs, results):
         signal.signal(signal.SIGINT, signal.SIG_IGN)
     from terradyn.plotting import design as figures_module
 
-    figures_module._pyplot()  # the import that takes the time, done ahead
+    figures_module._warm_up()  # the imports that take the time, done ahead
     while True:
         message = jobs.get()
         if message is None:

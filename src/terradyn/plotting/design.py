@@ -40,6 +40,17 @@ def _pyplot():
     return pyplot()
 
 
+def _warm_up():
+    """What the study's figure process does before its first job: import pyplot
+    and load the compiled Fourier sum that the law figures evaluate (numba's
+    import and its cache, about 1 s of CPU, measured: otherwise paid by the
+    first law figure, on the study's critical path)."""
+    from terradyn import materials
+
+    _pyplot()
+    materials.get("li2013-generic").alpha(0.0, 0.0)
+
+
 def save_figure(figure, path, *, dpi=110):
     """Write a figure (or a :class:`~terradyn.plotting.style.Drawn`) as PNG
     atomically and close it.  Returns the path."""
