@@ -21,6 +21,22 @@ __all__ = ["rft3d_stress", "rft3d_stress_arrays"]
 
 
 @compiled
+def _row_sum(k, row, t):
+    """``sum_j k[row, j] t[j]`` over the 20 basis terms ``t``, written out in the
+    order of a loop from 0.0 (the same numbers): numba schedules this better
+    than a loop over the tuple (the 1,920-face evaluation 101-103 -> 85-88 us,
+    ``benchmarks/bench_evaluator.py``, measured in one session)."""
+    return (
+        0.0
+        + k[row, 0] * t[0] + k[row, 1] * t[1] + k[row, 2] * t[2] + k[row, 3] * t[3]
+        + k[row, 4] * t[4] + k[row, 5] * t[5] + k[row, 6] * t[6] + k[row, 7] * t[7]
+        + k[row, 8] * t[8] + k[row, 9] * t[9] + k[row, 10] * t[10] + k[row, 11] * t[11]
+        + k[row, 12] * t[12] + k[row, 13] * t[13] + k[row, 14] * t[14] + k[row, 15] * t[15]
+        + k[row, 16] * t[16] + k[row, 17] * t[17] + k[row, 18] * t[18] + k[row, 19] * t[19]
+    )  # fmt: skip
+
+
+@compiled
 def rft3d_stress(nx, ny, nz, vx, vy, vz, coefficients, surface_friction):
     """``xi_n alpha`` [N/m^3] of one element (compiled; the only implementation
     of the law in the fixed frame, :meth:`~terradyn.laws.rft3d.RFT3DLaw.stress_per_depth`).
@@ -47,54 +63,31 @@ def rft3d_stress(nx, ny, nz, vx, vy, vz, coefficients, surface_friction):
     x1, x2 = -vz, -nz
     x3 = nx * vx + ny * vy + nz * vz
     a, b, c = x1 * x1, x2 * x2, x3 * x3  # x1^2, x2^2, x3^2
-    # the basis in BASIS_ORDER, each product once; the sums are written out in the
-    # order of a loop over it from 0.0 (the same numbers), which numba schedules
-    # better than a loop over a tuple (measured: benchmarks/bench_evaluator.py)
-    t0 = 1.0
-    t1 = x1
-    t2 = x2
-    t3 = x3
-    t4 = a
-    t5 = b
-    t6 = c
-    t7 = x1 * x2
-    t8 = x2 * x3
-    t9 = x3 * x1
-    t10 = a * x1
-    t11 = b * x2
-    t12 = c * x3
-    t13 = b * x1
-    t14 = a * x2
-    t15 = c * x2
-    t16 = b * x3
-    t17 = a * x3
-    t18 = c * x1
-    t19 = x1 * x2 * x3
-    k = coefficients
-    f1 = (
-        0.0
-        + k[0, 0] * t0 + k[0, 1] * t1 + k[0, 2] * t2 + k[0, 3] * t3
-        + k[0, 4] * t4 + k[0, 5] * t5 + k[0, 6] * t6 + k[0, 7] * t7
-        + k[0, 8] * t8 + k[0, 9] * t9 + k[0, 10] * t10 + k[0, 11] * t11
-        + k[0, 12] * t12 + k[0, 13] * t13 + k[0, 14] * t14 + k[0, 15] * t15
-        + k[0, 16] * t16 + k[0, 17] * t17 + k[0, 18] * t18 + k[0, 19] * t19
-    )  # fmt: skip
-    f2 = (
-        0.0
-        + k[1, 0] * t0 + k[1, 1] * t1 + k[1, 2] * t2 + k[1, 3] * t3
-        + k[1, 4] * t4 + k[1, 5] * t5 + k[1, 6] * t6 + k[1, 7] * t7
-        + k[1, 8] * t8 + k[1, 9] * t9 + k[1, 10] * t10 + k[1, 11] * t11
-        + k[1, 12] * t12 + k[1, 13] * t13 + k[1, 14] * t14 + k[1, 15] * t15
-        + k[1, 16] * t16 + k[1, 17] * t17 + k[1, 18] * t18 + k[1, 19] * t19
-    )  # fmt: skip
-    f3 = (
-        0.0
-        + k[2, 0] * t0 + k[2, 1] * t1 + k[2, 2] * t2 + k[2, 3] * t3
-        + k[2, 4] * t4 + k[2, 5] * t5 + k[2, 6] * t6 + k[2, 7] * t7
-        + k[2, 8] * t8 + k[2, 9] * t9 + k[2, 10] * t10 + k[2, 11] * t11
-        + k[2, 12] * t12 + k[2, 13] * t13 + k[2, 14] * t14 + k[2, 15] * t15
-        + k[2, 16] * t16 + k[2, 17] * t17 + k[2, 18] * t18 + k[2, 19] * t19
-    )  # fmt: skip
+    basis = (
+        1.0,
+        x1,
+        x2,
+        x3,
+        a,
+        b,
+        c,
+        x1 * x2,
+        x2 * x3,
+        x3 * x1,
+        a * x1,
+        b * x2,
+        c * x3,
+        b * x1,
+        a * x2,
+        c * x2,
+        b * x3,
+        a * x3,
+        c * x1,
+        x1 * x2 * x3,
+    )  # fmt: skip  (BASIS_ORDER)
+    f1 = _row_sum(coefficients, 0, basis)
+    f2 = _row_sum(coefficients, 1, basis)
+    f3 = _row_sum(coefficients, 2, basis)
     sx = f1 * nx + f2 * vx
     sy = f1 * ny + f2 * vy
     sz = f1 * nz + f2 * vz - f3
