@@ -77,6 +77,13 @@ def test_fit_cli_passes_its_settings_to_the_figure(tmp_path, monkeypatch, demo_g
         return real(*args, **options)
 
     monkeypatch.setattr(figures, "plot_stress_lines", spy)
+    from terradyn.plotting import _backend
+
+    def closed(figure, path, **options):  # the figures are built, not rendered: this test
+        _backend.pyplot().close(figure)  # is about what reaches them (rendering: the
+        return path  # fit-report tests of test_fitting_cli.py and test_fitting_trust.py)
+
+    monkeypatch.setattr(_backend, "save", closed)
     code = main(
         [
             "fit",
