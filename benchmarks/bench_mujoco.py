@@ -27,7 +27,9 @@ Run: ``PYTHONPATH=src python benchmarks/bench_mujoco.py [--steps 2000 --repeats 
 from __future__ import annotations
 
 import argparse
+import runpy
 import time
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -36,20 +38,10 @@ from terradyn.integrations.mujoco import GranularTerrain
 from terradyn.laws.rft3d import RFT3DLaw
 from terradyn.material import Material
 
+#: the rig of examples/mujoco_wheel_rig.py is the benchmark's rig (at its own mesh)
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 #: the issue's target: coupling cost beyond MuJoCo's step [s]
 TARGET = 0.2e-3
-
-
-def _rig():
-    """examples/mujoco_wheel_rig.py as a module (its rig, at the benchmark's mesh)."""
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "examples" / "mujoco_wheel_rig.py"
-    spec = importlib.util.spec_from_file_location("mujoco_wheel_rig", path)
-    rig = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(rig)
-    return rig
 
 
 def per_step(function, steps, repeats):
@@ -69,7 +61,9 @@ def main():
     parser.add_argument("--repeats", type=int, default=5, help="timed runs (best kept)")
     options = parser.parse_args()
 
-    model, _, outer = _rig().rig_model(n_around=128, n_across=3)  # 40 N, 5e-4 s steps
+    model, _, outer = runpy.run_path(str(EXAMPLES / "mujoco_wheel_rig.py"))["rig_model"](
+        n_around=128, n_across=3
+    )  # 40 N, 5e-4 s steps
     sand = Material("bench-sand", RFT3DLaw.from_medium(bulk_density=1500.0,
                                                        internal_friction=0.5))  # fmt: skip
     rim_speed, slip = 0.2, 0.3

@@ -5,21 +5,11 @@ RHex-like robot walks forward on sand."""
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
+from _examples import example
+
 pytest.importorskip("mujoco", reason="the MuJoCo examples need terradyn[mujoco]")
-
-EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-
-
-def example(name):
-    spec = importlib.util.spec_from_file_location(name, EXAMPLES / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 @pytest.mark.parametrize(("slip", "duration"), [(0.3, 1.0), (-0.3, 1.0), (0.6, 2.0)])

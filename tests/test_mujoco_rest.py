@@ -8,6 +8,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _examples import example
+
 mujoco = pytest.importorskip("mujoco", reason="the MuJoCo coupling needs terradyn[mujoco]")
 
 from terradyn.integrations.mujoco import GranularTerrain  # noqa: E402
@@ -97,23 +99,11 @@ def test_the_hold_lets_go_of_a_body_that_leaves():
     assert forces[-1] == 0.0
 
 
-def _wheel_rig():
-    """examples/mujoco_wheel_rig.py as a module."""
-    import importlib.util
-    from pathlib import Path
-
-    path = Path(__file__).resolve().parents[1] / "examples" / "mujoco_wheel_rig.py"
-    spec = importlib.util.spec_from_file_location("mujoco_wheel_rig", path)
-    rig = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(rig)
-    return rig
-
-
 def test_a_wheel_on_its_rig_rests_under_load_and_drives_off():
     """The articulated case (carriage, sled, wheel; examples/mujoco_wheel_rig.py)
     with both servos at zero speed: the wheel sinks, is held and carries its 40 N
     exactly, without creep; commanded to roll, it leaves the hold and rolls."""
-    model, _, _ = _wheel_rig().rig_model()  # 40 N, 5e-4 s steps
+    model, _, _ = example("mujoco_wheel_rig").rig_model()  # 40 N, 5e-4 s steps
     data = mujoco.MjData(model)
     terrain = GranularTerrain(model, ["wheel"], LAW)
     terrain.step(data, 400)
@@ -239,7 +229,7 @@ def test_a_wheel_driven_slower_than_the_rest_speed_is_not_dragged_by_the_hold():
     with hold=False (seen 1.85 and 1.91 N over the last 0.3 s of 0.6 s; held on 1 of
     those 600 steps).  Before, the wheel stayed held on 94 % of its steps and the
     spring dragged it at -50 N."""
-    model, _, outer = _wheel_rig().rig_model()  # 40 N, 5e-4 s steps
+    model, _, outer = example("mujoco_wheel_rig").rig_model()  # 40 N, 5e-4 s steps
     pulls, held = {}, {}
     for hold in (True, False):
         data = mujoco.MjData(model)

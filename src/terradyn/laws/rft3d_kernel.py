@@ -24,8 +24,9 @@ __all__ = ["rft3d_stress", "rft3d_stress_arrays"]
 def _row_sum(k, row, t):
     """``sum_j k[row, j] t[j]`` over the 20 basis terms ``t``, written out in the
     order of a loop from 0.0 (the same numbers): numba schedules this better
-    than a loop over the tuple (the 1,920-face evaluation 101-103 -> 85-88 us,
-    ``benchmarks/bench_evaluator.py``, measured in one session)."""
+    than a loop over the tuple (``evaluate_unchecked`` of the 1,920-face sphere
+    of ``benchmarks/bench_evaluator.py`` at 2,000 new poses: 101-103 us with
+    the loop, 85-88 us written out, measured once by alternating the two)."""
     return (
         0.0
         + k[row, 0] * t[0] + k[row, 1] * t[1] + k[row, 2] * t[2] + k[row, 3] * t[3]

@@ -125,12 +125,14 @@ def _shape_names(family, shapes, values, chosen, rows):
     return names
 
 
-def _strip(ax, family, indices, names, colour, *, scale=True, slots=None, fontsize="x-small"):
+def _strip(ax, family, indices, names, colour, *, scale=True, slots=None, count=None,
+           fontsize="x-small"):  # fmt: skip
     """Shapes drawn side by side in one axis at one scale, named, with a 1 cm bar.
 
     ``colour`` is one colour or one per shape; ``slots`` (default 0, 1, ...)
-    places shape ``j`` in slot ``slots[j]`` of ``max(slots) + 1`` (an empty
-    slot keeps the columns of strips drawn one under another aligned).
+    places shape ``j`` in slot ``slots[j]`` of ``count`` (default
+    ``max(slots) + 1``): strips drawn one under another with the same count
+    keep their columns aligned and their scale when some slots are empty.
     """
     gap = 0.25 * family.length * _CM
     step = family.length * _CM + gap
@@ -147,7 +149,7 @@ def _strip(ax, family, indices, names, colour, *, scale=True, slots=None, fontsi
     if scale:
         lines.append(_scale_bar(ax, 0.0, bottom - 0.35))
     ax.set_aspect("equal")
-    count = max(slots, default=-1) + 1
+    count = max(slots, default=-1) + 1 if count is None else count
     ax.set_xlim(-0.3, max(count, 1) * step - gap + 0.3)
     ax.set_ylim(bottom - 1.0, 1.2)
     _bare(ax)
@@ -503,7 +505,7 @@ def plot_gallery(columns, family, *, rows, k=3, axes=None, kind="page"):
                 [f"#{int(shapes[r])}: {style.format_value(values[r] / scale, unit)}"
                  for r in chosen],
                 [_BEST] * len(best) + [_WORST] * len(worst),
-                slots=[*range(len(best)), *(k + j for j in range(len(worst)))],
+                slots=[*range(len(best)), *(k + j for j in range(len(worst)))], count=2 * k,
                 fontsize="small",
             )  # fmt: skip
             ax.set_ylabel(f"{gamma_deg:g}°, {measure}", fontsize="small")

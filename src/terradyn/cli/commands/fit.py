@@ -195,19 +195,20 @@ def _write_report(folder, data, table, fit, settings):
     from terradyn.plotting import fitting as figures
     from terradyn.plotting._backend import save
 
-    names = dict(zip(("table", "summary", "trials", "provenance", "raw", "stress", "maps",
-                      "residuals", "coefficients"), REPORT_FILES, strict=True))  # fmt: skip
-    table.save(folder / names["table"])
-    (folder / names["summary"]).write_text(_summary(fit) + "\n", encoding="utf-8")
-    (folder / names["trials"]).write_text(_ledger_csv(table), encoding="utf-8")
-    (folder / names["provenance"]).write_text(
+    table_file, summary, trials, provenance, raw, stress, maps, residuals, coefficients = (
+        REPORT_FILES
+    )
+    table.save(folder / table_file)
+    (folder / summary).write_text(_summary(fit) + "\n", encoding="utf-8")
+    (folder / trials).write_text(_ledger_csv(table), encoding="utf-8")
+    (folder / provenance).write_text(
         json.dumps(dict(fit.material.provenance), indent=2) + "\n", encoding="utf-8"
     )
     plates = [t for t in data.plates() if not t.is_drag] or list(data.plates())
     # the trial shown: the first plate trial at the cell closest to beta = 0, gamma = 90 deg;
     # the stress figure shows up to four attack angles at its intrusion angle
     shown = min(plates, key=lambda t: (abs(t.attack_angle), abs(t.intrusion_angle - np.pi / 2)))
-    save(figures.plot_trial_forces(data, shown.trial_id).figure, folder / names["raw"])
+    save(figures.plot_trial_forces(data, shown.trial_id).figure, folder / raw)
     save(
         figures.plot_stress_lines(
             data,
@@ -215,11 +216,11 @@ def _write_report(folder, data, table, fit, settings):
             intrusion_angle=shown.intrusion_angle,
             **settings,
         ).figure,
-        folder / names["stress"],
+        folder / stress,
     )
-    save(figures.plot_alpha_maps(table, fit.material).figure, folder / names["maps"])
-    save(figures.plot_residuals(fit).figure, folder / names["residuals"])
-    save(figures.plot_coefficients(fit).figure, folder / names["coefficients"])
+    save(figures.plot_alpha_maps(table, fit.material).figure, folder / maps)
+    save(figures.plot_residuals(fit).figure, folder / residuals)
+    save(figures.plot_coefficients(fit).figure, folder / coefficients)
 
 
 def run(args):
