@@ -120,6 +120,29 @@ def test_open_disk_equals_simulate_3d():
 
 
 @pytest.mark.filterwarnings("ignore::terradyn.medium.InertiaWarning")
+@pytest.mark.parametrize("law", [RFT3DLaw(1.0e6, surface_friction=0.3), ProjectedLaw(LI)])
+def test_edge_on_faces_of_an_open_shell_take_the_mean_of_their_sides(law):
+    # an upright open plate (normals +y, or -y) dragged along x in its own plane: every
+    # face is edge-on (n . v = 0 exactly) and carries the mean of its two sides (the
+    # kernel lists both sides for its law loop), which differ (walls keep their own
+    # normal); the element function of the core is the reference
+    x, z = np.meshgrid(np.linspace(-0.04, 0.04, 5), np.linspace(-0.04, 0.04, 5))
+    centres = np.column_stack([x.ravel(), np.zeros(x.size), z.ravel()])
+    pose = (np.array([0.0, 0.0, -0.05]), np.eye(3), np.array([0.1, 0.0, 0.0]), np.zeros(3))
+    results = []
+    for side in (1.0, -1.0):
+        normals = np.tile([0.0, side, 0.0], (x.size, 1))
+        shell = Elements(centres, normals, np.full(x.size, 4.0e-4), closed=False)
+        force, moment = Evaluator(shell, law).evaluate(*pose)
+        expected_force, expected_moment = _reference_3d(shell, law, pose)
+        assert np.abs(expected_force).max() > 0
+        _assert_close(force, expected_force, np.abs(expected_force).max())
+        _assert_close(moment, expected_moment, np.abs(expected_moment).max())
+        results.append(force)
+    _assert_close(results[0], results[1], np.abs(results[0]).max())  # either side: the mean
+
+
+@pytest.mark.filterwarnings("ignore::terradyn.medium.InertiaWarning")
 @pytest.mark.parametrize("closed", [True, False])
 def test_projected_law_equals_simulate_3d(closed):
     body = sphere(radius=0.04, n_around=16, n_rings=8)

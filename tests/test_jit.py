@@ -94,6 +94,27 @@ def test_a_compiled_function_calling_a_compiled_helper_compiles_both_on_first_ca
     assert helper(1.0) == 2.0
 
 
+@jit.compiled(inline=True)
+def _pair_of_test(value):
+    return (value, 2.0 * value)
+
+
+@jit.compiled
+def _sum_of_pairs_of_test(values):
+    total = 0.0
+    for i in range(values.shape[0]):
+        first, second = _pair_of_test(values[i])
+        total += first + second
+    return total
+
+
+def test_an_inline_helper_is_compiled_into_its_caller_and_callable_alone():
+    assert _sum_of_pairs_of_test(np.arange(4.0)) == 18.0
+    helper = globals()["_pair_of_test"]
+    assert helper.targetoptions.get("inline") == "always"
+    assert helper(1.5) == (1.5, 3.0)
+
+
 @jit.compiled
 def _weighted_sum_of_test(values, weights, out):
     for i in range(values.shape[0]):

@@ -27,8 +27,16 @@ Physics: the rules of the core, to rounding.
   face wholly under), a cohesive offset acts as the extra depth
   ``cohesion / vertical_scale`` on the submerged part, and with
   ``inertia=True`` the dynamic-RFT term ``-lambda rho (n . v)^2 n`` is added
-  (parameters from :func:`terradyn.medium.medium_parameters`).  The law
-  itself is :func:`terradyn.laws.rft3d.rft3d_stress`, called per element.
+  (parameters from :func:`terradyn.medium.medium_parameters`).  The kernel
+  makes three passes over the elements: the element rules, listing the
+  elements that carry stress in a work table (:data:`_WORK_ROWS`); the law
+  on that list in one loop (:func:`terradyn.laws.rft3d_kernel.rft3d_stress_loop`,
+  vectorised; an edge-on element lists both its sides); then depth,
+  inertia and the sums in the order of the elements, so the force is summed
+  in the same order as by one pass (the same numbers without the friction
+  cap; ``benchmarks/bench_evaluator.py``, 1,920-face sphere, the one-pass kernel
+  and this one run one after the other: ``evaluate`` 64.3 -> 41.3 us, per pose
+  of a batch of 1,000 55.5 -> 32.3 us).
 * 3D, a 2D Fourier law through the Treers projection
   (:class:`~terradyn.laws.ProjectedLaw` of a
   :class:`~terradyn.laws.fourier.FourierLaw`, bare or in a Material, exact
@@ -83,12 +91,19 @@ from terradyn.jit import compiled
 from terradyn.laws.fourier import FourierLaw, first_order_alpha
 from terradyn.laws.fourier_kernel import fourier_alpha
 from terradyn.laws.projection import ProjectedLaw
-from terradyn.laws.rft3d import RFT3DLaw, rft3d_stress
+from terradyn.laws.rft3d import RFT3DLaw
+from terradyn.laws.rft3d_kernel import rft3d_stress_loop
 from terradyn.material import Material
 from terradyn.medium import medium_parameters
 from terradyn.surface import as_surface, is_level, kernel_terrain, terrain_height
 
 __all__ = ["Evaluator"]
+
+#: rows of the work table of :func:`_rft3d_pose`, one column per element that carries
+#: stress: facing normal (0..2), unit velocity (3..5), effective depth (6), inertial push
+#: (7), area (8), offset from the moment point (9..11), edge-on (12: 1.0 when the next
+#: column holds the element's other side, whose rows 0..5 only are used), element index (13)
+_WORK_ROWS = 14
 
 #: square of the 3D leading tolerance (the comparison is done on squares)
 _TOLERANCE2 = WALL_TOLERANCE * WALL_TOLERANCE
@@ -193,7 +208,7 @@ def _point_depth(body, i, column, m, position, height, terrain, grid):
 @compiled
 def _rft3d_pose(
     body, m, position, velocity, omega, coefficients, table, parameters, height, terrain, grid,
-    record, screened, leading, stresses,
+    record, screened, leading, stresses, work, law,
 ):  # fmt: skip
     """Force and moment of one pose under 3D-RFT, and the submerged area:
     ``(fx, fy, fz, mx, my, mz, area)``.
@@ -257,6 +272,7 @@ def _rft3d_pose(
     fx = fy = fz = 0.0
     mx = my = mz = 0.0
     submerged_area = 0.0
+    count = body.shape[0] * 0  # columns filled in ``work`` (not a literal 0: one compile)
     for i in range(body.shape[0]):
         cx, cy, cz = body[i, 0], body[i, 1], body[i, 2]
         oz = m20 * cx + m21 * cy + m22 * cz
@@ -317,34 +333,63 @@ def _rft3d_pose(
         nx, ny, nz, dot = _facing(nx, ny, nz, dot, closed)
         speed = math.sqrt(speed2)
         inverse = 1.0 / speed
-        ux, uy, uz = vx * inverse, vy * inverse, vz * inverse
-        if not projected:  # 3D-RFT (a run-time branch, as the surface's)
-            sx, sy, sz = rft3d_stress(nx, ny, nz, ux, uy, uz, coefficients, friction)
-        else:  # a projected Fourier law
-            sx, sy, sz = _projected_stress(nx, ny, nz, ux, uy, uz, table, lateral)
-        if not closed and dot * dot <= _TOLERANCE2 * speed2:  # edge-on: both sides
-            if not projected:
-                tx, ty, tz = rft3d_stress(-nx, -ny, -nz, ux, uy, uz, coefficients, friction)
-            else:
-                tx, ty, tz = _projected_stress(-nx, -ny, -nz, ux, uy, uz, table, lateral)
-            sx, sy, sz = 0.5 * (sx + tx), 0.5 * (sy + ty), 0.5 * (sz + tz)
         effective = depth + extra_depth * fraction
         if speed < rest_speed:  # the rest ramp (docs/threed.md, "The rest rule")
             effective = effective * (speed / rest_speed)
+        work[0, count], work[1, count], work[2, count] = nx, ny, nz
+        ux, uy, uz = vx * inverse, vy * inverse, vz * inverse
+        work[3, count], work[4, count], work[5, count] = ux, uy, uz
+        work[6, count] = effective
+        work[7, count] = inertia * dot * dot * fraction
+        work[8, count] = a
+        work[9, count], work[10, count], work[11, count] = ox - lx, oy - ly, oz - lz
+        work[12, count] = 0.0
+        work[13, count] = i
+        count += 1
+        if not closed and dot * dot <= _TOLERANCE2 * speed2:  # edge-on: both sides
+            work[12, count - 1] = 1.0  # the law of the next column is the other side's
+            work[0, count], work[1, count], work[2, count] = -nx, -ny, -nz
+            work[3, count], work[4, count], work[5, count] = ux, uy, uz
+            count += 1
+    # the second pass: the law on the elements that carry stress, in one loop (vectorised
+    # for 3D-RFT: module notes)
+    if not projected:  # 3D-RFT (a run-time branch, as the surface's)
+        rft3d_stress_loop(
+            work[0], work[1], work[2], work[3], work[4], work[5], coefficients, friction,
+            law, count,
+        )  # fmt: skip
+    else:  # a projected Fourier law
+        for j in range(count):
+            law[0, j], law[1, j], law[2, j] = _projected_stress(
+                work[0, j], work[1, j], work[2, j], work[3, j], work[4, j], work[5, j],
+                table, lateral,
+            )  # fmt: skip
+    # the third pass: depth, inertia and the sums, in the order of the elements
+    j = 0
+    while j < count:
+        sx, sy, sz = law[0, j], law[1, j], law[2, j]
+        nx, ny, nz = work[0, j], work[1, j], work[2, j]
+        if work[12, j] != 0.0:  # an edge-on element of an open shell: the mean of its sides
+            tx, ty, tz = law[0, j + 1], law[1, j + 1], law[2, j + 1]
+            sx, sy, sz = 0.5 * (sx + tx), 0.5 * (sy + ty), 0.5 * (sz + tz)
+        effective = work[6, j]
         sx, sy, sz = sx * effective, sy * effective, sz * effective
         if inertia != 0.0:
-            push = inertia * dot * dot * fraction
+            push = work[7, j]
             sx, sy, sz = sx - push * nx, sy - push * ny, sz - push * nz
         if keep:
+            i = int(work[13, j])
             stresses[i, 0], stresses[i, 1], stresses[i, 2] = sx, sy, sz
+        a = work[8, j]
         ex, ey, ez = sx * a, sy * a, sz * a
-        rx, ry, rz = ox - lx, oy - ly, oz - lz
+        rx, ry, rz = work[9, j], work[10, j], work[11, j]
         fx += ex
         fy += ey
         fz += ez
         mx += ry * ez - rz * ey
         my += rz * ex - rx * ez
         mz += rx * ey - ry * ex
+        j += 2 if work[12, j] != 0.0 else 1
     return fx, fy, fz, mx, my, mz, submerged_area
 
 
@@ -357,13 +402,15 @@ def _pose_batch(
     the only one), surface height ``heights[k]`` (or the only one)."""
     several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
     unused, no_stresses = np.zeros(0, dtype=np.bool_), np.zeros((0, 3))
+    columns = 2 * bodies.shape[1]  # an edge-on element of an open shell takes two
+    work, law = np.empty((_WORK_ROWS, columns)), np.empty((3, columns))
     for k in range(matrices.shape[0]):
         body = bodies[k] if several_bodies else bodies[0]
         height = heights[k] if several_heights else heights[0]
         (forces[k, 0], forces[k, 1], forces[k, 2],
          moments[k, 0], moments[k, 1], moments[k, 2], _) = _rft3d_pose(
             body, matrices[k], positions[k], velocities[k], omegas[k], coefficients, table,
-            parameters, height, terrain, grid, False, unused, unused, no_stresses,
+            parameters, height, terrain, grid, False, unused, unused, no_stresses, work, law,
         )  # fmt: skip
 
 
@@ -378,12 +425,14 @@ def _pose_steps(
     (k, n) or empty."""
     screening, keep = screened.shape[0] > 0, stresses.shape[0] > 0
     unused, no_stresses = np.zeros(0, dtype=np.bool_), np.zeros((0, 3))
+    columns = 2 * body.shape[0]  # an edge-on element of an open shell takes two
+    work, law = np.empty((_WORK_ROWS, columns)), np.empty((3, columns))
     for k in range(matrices.shape[0]):
         (forces[k, 0], forces[k, 1], forces[k, 2],
          moments[k, 0], moments[k, 1], moments[k, 2], area[k]) = _rft3d_pose(
             body, matrices[k], positions[k], velocities[k], omegas[k], coefficients, table,
             parameters, height, terrain, grid, True, screened[k] if screening else unused,
-            leading[k], stresses[k] if keep else no_stresses,
+            leading[k], stresses[k] if keep else no_stresses, work, law,
         )  # fmt: skip
 
 

@@ -152,7 +152,7 @@ def cache_directory():
     return folder
 
 
-def compiled(function):
+def compiled(function=None, *, inline=False):
     """Compile ``function`` with the project's options (module notes), on its
     first call.
 
@@ -160,6 +160,13 @@ def compiled(function):
     ----------
     function : callable
         A function of scalars and NumPy arrays that numba can compile.
+    inline : bool, optional
+        Inline the function into every compiled caller at numba's level
+        (``inline="always"``), for small helpers that must become part of
+        their callers' loops: LLVM does not inline a helper taking tuples of
+        floats by value, and a loop whose body calls one cannot be vectorised
+        (module notes of :mod:`terradyn.laws.rft3d_kernel`).  Used as
+        ``@compiled(inline=True)``.
 
     Returns
     -------
@@ -168,15 +175,18 @@ def compiled(function):
         of the compiled helpers ``function`` calls) and then forwards to it;
         the dispatcher compiles on first call per argument types.
     """
-    return _Deferred(function)
+    if function is None:
+        return functools.partial(compiled, inline=inline)
+    return _Deferred(function, inline=inline)
 
 
 class _Deferred:
     """A function waiting to be handed to numba (see :func:`compiled`)."""
 
-    def __init__(self, function):
+    def __init__(self, function, *, inline=False):
         functools.update_wrapper(self, function)
         self._function = function
+        self._inline = inline
         self._dispatcher = None
 
     def __call__(self, *args, **kwargs):
@@ -226,7 +236,7 @@ def _materialise(proxy):
                 if isinstance(value, _Deferred) and value._dispatcher is None:
                     stack.append(value)
         for current in pending.values():
-            current._dispatcher = _compile(current._function)
+            current._dispatcher = _compile(current._function, inline=current._inline)
         namespaces = {
             id(p._function.__globals__): p._function.__globals__ for p in pending.values()
         }
@@ -240,12 +250,14 @@ def _materialise(proxy):
         return proxy._dispatcher
 
 
-def _compile(function):
+def _compile(function, *, inline=False):
     """The numba dispatcher of ``function`` with the project's options and cache."""
     import numba
     from numba.core import config
 
     options = {"nogil": True, "error_model": "numpy", "fastmath": {"contract"}}
+    if inline:
+        options["inline"] = "always"
     folder = cache_directory()
     if folder is None:
         return numba.njit(**options)(function)
