@@ -8,6 +8,7 @@ import shutil
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import terradyn as td
 from terradyn import jit
@@ -178,3 +179,50 @@ def test_an_argument_whose_view_is_written_keeps_its_type():
     _first_column_of_test(np.arange(3.0), out)
     np.testing.assert_array_equal(out[:, 0], [0.0, 1.0, 2.0])
     assert [t.mutable for t in globals()["_first_column_of_test"].signatures[0]] == [True, True]
+
+
+@jit.compiled
+def _row_total_of_test(row):
+    total = 0.0
+    for j in range(row.shape[0]):
+        total += row[j]
+    return total
+
+
+@jit.compiled(inputs=("values",))
+def _row_totals_of_test(values, out):
+    for k in range(values.shape[0]):
+        out[k] = _row_total_of_test(values[k])  # a view handed on: an input by declaration
+
+
+@jit.compiled(inputs=("out",))
+def _declared_but_written_of_test(values, out):
+    for k in range(values.shape[0]):
+        out[k] = values[k]
+
+
+def test_declared_inputs_compile_once_for_read_only_and_writable_arrays():
+    # the rule alone would keep `values` as called (its rows are handed to a call), and
+    # a frozen and a writable batch would compile twice, the helper twice with them
+    assert jit.read_only_arguments(_row_totals_of_test._function) == frozenset()
+    values = np.arange(6.0).reshape(3, 2)
+    for batch in (values, _read_only(values)):
+        out = np.zeros(3)
+        _row_totals_of_test(batch, out)
+        np.testing.assert_array_equal(out, [1.0, 5.0, 9.0])
+    dispatcher, helper = globals()["_row_totals_of_test"], globals()["_row_total_of_test"]
+    assert len(dispatcher.signatures) == 1 and not dispatcher.signatures[0][0].mutable
+    # the helper: compiled once with read-only rows, or not at all when the caller's
+    # machine code came from the cache
+    assert len(helper.signatures) <= 1
+    assert all(not signature[0].mutable for signature in helper.signatures)
+    # an input declared by mistake and written: compiled as called, still correct
+    out = np.zeros(3)
+    _declared_but_written_of_test(np.arange(3.0), out)
+    np.testing.assert_array_equal(out, [0.0, 1.0, 2.0])
+
+
+def test_declared_inputs_must_name_arguments():
+    misnamed = jit.compiled(inputs=("nothing",))(lambda values: values[0])
+    with pytest.raises(ValueError, match="nothing"):
+        misnamed(np.zeros(1))

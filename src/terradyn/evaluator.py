@@ -195,17 +195,21 @@ def _projected_stress(nx, ny, nz, ux, uy, uz, table, lateral):
 
 
 @compiled
-def _point_depth(body, i, column, m, position, height, terrain, grid):
-    """Depth [m] below a non-level surface of the body point in columns
-    ``column .. column + 2`` of row ``i`` (its centre, or a corner) at the pose."""
-    x, y, z = body[i, column], body[i, column + 1], body[i, column + 2]
+def _point_depth(x, y, z, m, position, height, terrain, grid):
+    """Depth [m] below a non-level surface of the body point ``(x, y, z)`` [m]
+    (an element's centre, or a corner) at the pose.  (The coordinates, not a
+    row and column of the body table: literal column numbers would make numba
+    compile it once per column, :mod:`terradyn.jit` notes.)"""
     wx = m[0, 0] * x + m[0, 1] * y + m[0, 2] * z + position[0]
     wy = m[1, 0] * x + m[1, 1] * y + m[1, 2] * z + position[1]
     wz = m[2, 0] * x + m[2, 1] * y + m[2, 2] * z + position[2]
     return terrain_height(wx, wy, height, terrain, grid) - wz
 
 
-@compiled
+@compiled(
+    inputs=("body", "m", "position", "velocity", "omega", "coefficients", "table", "parameters",
+            "terrain", "grid", "screened"),
+)  # fmt: skip
 def _rft3d_pose(
     body, m, position, velocity, omega, coefficients, table, parameters, height, terrain, grid,
     record, screened, leading, stresses, work, law,
@@ -285,7 +289,9 @@ def _rft3d_pose(
             if height + terrain[9] - (oz + pz) <= -reach:  # above the surface's top
                 depth = -reach
             else:
-                depth = _point_depth(body, i, 0, m, position, height, terrain, grid)
+                depth = _point_depth(
+                    body[i, 0], body[i, 1], body[i, 2], m, position, height, terrain, grid
+                )
         if depth > reach:  # every corner under: the centre rule
             fraction = 1.0
         elif depth <= -reach:  # every corner above
@@ -302,10 +308,14 @@ def _rft3d_pose(
         else:
             depth, fraction = clip_element(
                 int(body[i, 8]), body[i, 9], depth,
-                _point_depth(body, i, 10, m, position, height, terrain, grid),
-                _point_depth(body, i, 13, m, position, height, terrain, grid),
-                _point_depth(body, i, 16, m, position, height, terrain, grid),
-                _point_depth(body, i, 19, m, position, height, terrain, grid),
+                _point_depth(body[i, 10], body[i, 11], body[i, 12],
+                             m, position, height, terrain, grid),
+                _point_depth(body[i, 13], body[i, 14], body[i, 15],
+                             m, position, height, terrain, grid),
+                _point_depth(body[i, 16], body[i, 17], body[i, 18],
+                             m, position, height, terrain, grid),
+                _point_depth(body[i, 19], body[i, 20], body[i, 21],
+                             m, position, height, terrain, grid),
             )  # fmt: skip
         submerged = (fraction > 0.0) & (a > 0.0)
         if record:
@@ -393,7 +403,10 @@ def _rft3d_pose(
     return fx, fy, fz, mx, my, mz, submerged_area
 
 
-@compiled
+@compiled(
+    inputs=("bodies", "matrices", "positions", "velocities", "omegas", "coefficients", "table",
+            "parameters", "heights", "terrain", "grid"),
+)  # fmt: skip
 def _pose_batch(
     bodies, matrices, positions, velocities, omegas, coefficients, table, parameters, heights,
     terrain, grid, forces, moments,
@@ -404,17 +417,21 @@ def _pose_batch(
     unused, no_stresses = np.zeros(0, dtype=np.bool_), np.zeros((0, 3))
     columns = 2 * bodies.shape[1]  # an edge-on element of an open shell takes two
     work, law = np.empty((_WORK_ROWS, columns)), np.empty((3, columns))
+    record = matrices.shape[0] < 0  # False, as a value: one compile of _rft3d_pose (jit notes)
     for k in range(matrices.shape[0]):
         body = bodies[k] if several_bodies else bodies[0]
         height = heights[k] if several_heights else heights[0]
         (forces[k, 0], forces[k, 1], forces[k, 2],
          moments[k, 0], moments[k, 1], moments[k, 2], _) = _rft3d_pose(
             body, matrices[k], positions[k], velocities[k], omegas[k], coefficients, table,
-            parameters, height, terrain, grid, False, unused, unused, no_stresses, work, law,
+            parameters, height, terrain, grid, record, unused, unused, no_stresses, work, law,
         )  # fmt: skip
 
 
-@compiled
+@compiled(
+    inputs=("body", "matrices", "positions", "velocities", "omegas", "coefficients", "table",
+            "parameters", "terrain", "grid", "screened"),
+)  # fmt: skip
 def _pose_steps(
     body, matrices, positions, velocities, omegas, coefficients, table, parameters, height,
     terrain, grid, screened, forces, moments, area, leading, stresses,
@@ -427,11 +444,12 @@ def _pose_steps(
     unused, no_stresses = np.zeros(0, dtype=np.bool_), np.zeros((0, 3))
     columns = 2 * body.shape[0]  # an edge-on element of an open shell takes two
     work, law = np.empty((_WORK_ROWS, columns)), np.empty((3, columns))
+    record = matrices.shape[0] >= 0  # True, as a value: one compile of _rft3d_pose (jit notes)
     for k in range(matrices.shape[0]):
         (forces[k, 0], forces[k, 1], forces[k, 2],
          moments[k, 0], moments[k, 1], moments[k, 2], area[k]) = _rft3d_pose(
             body, matrices[k], positions[k], velocities[k], omegas[k], coefficients, table,
-            parameters, height, terrain, grid, True, screened[k] if screening else unused,
+            parameters, height, terrain, grid, record, screened[k] if screening else unused,
             leading[k], stresses[k] if keep else no_stresses, work, law,
         )  # fmt: skip
 
@@ -446,7 +464,10 @@ _NO_TABLE = np.zeros((0, 1, 1))
 _NO_TABLE.setflags(write=False)
 
 
-@compiled
+@compiled(
+    inputs=("bodies", "matrices", "positions", "velocities", "omegas", "point", "heights",
+            "terrain", "grid"),
+)  # fmt: skip
 def _states_3d(
     bodies, matrices, positions, velocities, omegas, point, closed, level, heights, terrain, grid,
     out,
@@ -496,7 +517,9 @@ def _states_3d(
                 if height + terrain[9] - (oz + p[2]) <= -reach:  # above the surface's top
                     depth = -reach
                 else:
-                    depth = _point_depth(body, i, 0, m, p, height, terrain, grid)
+                    depth = _point_depth(
+                        body[i, 0], body[i, 1], body[i, 2], m, p, height, terrain, grid
+                    )
             if depth > reach:
                 fraction = 1.0
             elif depth <= -reach:
@@ -504,10 +527,14 @@ def _states_3d(
             elif not level:
                 depth, fraction = clip_element(
                     int(body[i, 8]), body[i, 9], depth,
-                    _point_depth(body, i, 10, m, p, height, terrain, grid),
-                    _point_depth(body, i, 13, m, p, height, terrain, grid),
-                    _point_depth(body, i, 16, m, p, height, terrain, grid),
-                    _point_depth(body, i, 19, m, p, height, terrain, grid),
+                    _point_depth(body[i, 10], body[i, 11], body[i, 12],
+                                 m, p, height, terrain, grid),
+                    _point_depth(body[i, 13], body[i, 14], body[i, 15],
+                                 m, p, height, terrain, grid),
+                    _point_depth(body[i, 16], body[i, 17], body[i, 18],
+                                 m, p, height, terrain, grid),
+                    _point_depth(body[i, 19], body[i, 20], body[i, 21],
+                                 m, p, height, terrain, grid),
                 )  # fmt: skip
             else:
                 depth, fraction = clip_element(

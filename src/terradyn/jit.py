@@ -56,7 +56,16 @@ nothing else with it; an ``a[k]`` handed to a call counts as written, see
 :func:`read_only_arguments`) is compiled as read-only, and writable arrays
 passed there call the same code (numba converts writable to read-only safely;
 the machine code is the same, only the typing differs).  Arguments that are
-written, passed on or aliased keep their own types.
+written, passed on or aliased keep their own types, unless the function
+declares them inputs (``compiled(inputs=(...))``): a batch entry that hands
+``matrices[k]`` to a per-pose kernel which only reads it, say.  A declared
+input that is written after all fails numba's typing, and the function is
+then compiled as called.
+
+Literal constants: numba compiles a helper once per literal value it is called
+with (``f(a, 0)`` and ``f(a, 10)`` are two compiles, as are ``True`` and
+``False``), so the kernels pass values, not literal flags or column numbers,
+to helpers that would otherwise be compiled several times.
 
 ``NUMBA_DISABLE_JIT=1`` runs the same functions as plain Python (slowly, and
 Python raises ``ZeroDivisionError`` where the compiled code gives inf/NaN),
@@ -152,7 +161,7 @@ def cache_directory():
     return folder
 
 
-def compiled(function=None, *, inline=False):
+def compiled(function=None, *, inline=False, inputs=()):
     """Compile ``function`` with the project's options (module notes), on its
     first call.
 
@@ -167,6 +176,10 @@ def compiled(function=None, *, inline=False):
         floats by value, and a loop whose body calls one cannot be vectorised
         (module notes of :mod:`terradyn.laws.rft3d_kernel`).  Used as
         ``@compiled(inline=True)``.
+    inputs : tuple of str, optional
+        Names of arguments to compile as read-only arrays besides those found
+        by :func:`read_only_arguments` (module notes): arguments the function
+        hands on to helpers that only read them.
 
     Returns
     -------
@@ -176,17 +189,18 @@ def compiled(function=None, *, inline=False):
         the dispatcher compiles on first call per argument types.
     """
     if function is None:
-        return functools.partial(compiled, inline=inline)
-    return _Deferred(function, inline=inline)
+        return functools.partial(compiled, inline=inline, inputs=inputs)
+    return _Deferred(function, inline=inline, inputs=inputs)
 
 
 class _Deferred:
     """A function waiting to be handed to numba (see :func:`compiled`)."""
 
-    def __init__(self, function, *, inline=False):
+    def __init__(self, function, *, inline=False, inputs=()):
         functools.update_wrapper(self, function)
         self._function = function
         self._inline = inline
+        self._inputs = tuple(inputs)
         self._dispatcher = None
 
     def __call__(self, *args, **kwargs):
@@ -236,7 +250,9 @@ def _materialise(proxy):
                 if isinstance(value, _Deferred) and value._dispatcher is None:
                     stack.append(value)
         for current in pending.values():
-            current._dispatcher = _compile(current._function, inline=current._inline)
+            current._dispatcher = _compile(
+                current._function, inline=current._inline, inputs=current._inputs
+            )
         namespaces = {
             id(p._function.__globals__): p._function.__globals__ for p in pending.values()
         }
@@ -250,7 +266,7 @@ def _materialise(proxy):
         return proxy._dispatcher
 
 
-def _compile(function, *, inline=False):
+def _compile(function, *, inline=False, inputs=()):
     """The numba dispatcher of ``function`` with the project's options and cache."""
     import numba
     from numba.core import config
@@ -266,9 +282,9 @@ def _compile(function, *, inline=False):
     saved = config.CACHE_DIR
     config.CACHE_DIR = str(folder)
     try:
-        return _reading_inputs(numba.njit(cache=True, **options)(function))
+        return _reading_inputs(numba.njit(cache=True, **options)(function), inputs)
     except RuntimeError:  # numba found no usable cache location after all
-        return _reading_inputs(numba.njit(**options)(function))
+        return _reading_inputs(numba.njit(**options)(function), inputs)
     finally:
         config.CACHE_DIR = saved
 
@@ -332,10 +348,17 @@ def _view_passed_on(subscript, parents):
     return isinstance(call, ast.Call) and node in call.args
 
 
-def _reading_inputs(dispatcher):
-    """``dispatcher`` made to compile its read-only arguments as read-only
-    arrays (module notes), or as it was when there are none."""
-    inputs = read_only_arguments(dispatcher.py_func)
+def _reading_inputs(dispatcher, declared=()):
+    """``dispatcher`` made to compile its read-only arguments (found, or
+    ``declared`` by name) as read-only arrays (module notes), or as it was when
+    there are none."""
+    import inspect
+
+    names = list(inspect.signature(dispatcher.py_func).parameters)
+    unknown = set(declared) - set(names)
+    if unknown:
+        raise ValueError(f"inputs: {sorted(unknown)} are not arguments of {names}")
+    inputs = read_only_arguments(dispatcher.py_func) | {names.index(name) for name in declared}
     if not inputs:
         return dispatcher
     dispatcher.__class__ = _dispatcher_class(type(dispatcher))

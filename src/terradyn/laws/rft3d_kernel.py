@@ -146,7 +146,7 @@ def rft3d_stress(nx, ny, nz, vx, vy, vz, coefficients, surface_friction):
     return cubic_stress(nx, ny, nz, vx, vy, vz, _coefficient_rows(coefficients), surface_friction)
 
 
-@compiled
+@compiled(inputs=("nx", "ny", "nz", "vx", "vy", "vz", "coefficients"))
 def rft3d_stress_loop(nx, ny, nz, vx, vy, vz, coefficients, surface_friction, out, count):
     """:func:`cubic_stress` of elements ``0 .. count - 1`` into ``out``: the
     vectorised loop (module notes).
