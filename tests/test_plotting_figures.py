@@ -24,7 +24,7 @@ from terradyn.plotting import core, design, fitting, gait, landing, style, wheel
 #: the modules whose every figure function is rendered here
 MODULES = (core, design, fitting, wheel, gait, landing)
 #: their public functions that are no figure function (no axes to draw into)
-NOT_FIGURES = ("save_figure", "draw_body", "animate_landing")
+NOT_FIGURES = ("save_figure", "draw_body", "animate_landing", "law_grids")
 
 #: a label with a unit: "quantity [unit]", the unit in mathtext (no "^2" left)
 UNIT = re.compile(r"\S \[[^\]]+\]$")

@@ -104,3 +104,43 @@ def test_both_processes_draw_from_one_queue_in_the_order_submitted(tmp_path):
         assert (tmp_path / f"{name}.png").stat().st_size > 0
     again = (tmp_path / "again" / "curve0.png").read_bytes()
     assert again == (tmp_path / "curve0.png").read_bytes()
+
+
+def test_the_laws_figure_drawn_from_evaluated_grids_is_the_same_and_loads_no_numba(tmp_path):
+    # the study evaluates its laws where numba is loaded and hands the figure process the
+    # grids: the figure is the same (meshes equal), and drawing it imports no numba
+    import subprocess
+    import sys
+
+    from terradyn import materials
+    from terradyn.plotting.core import law_grids, plot_laws
+
+    laws = [materials.get("demo-powder"), materials.get("glass-beads")]
+    options = {"mode": "shape", "resolution": 13}
+    values = law_grids(laws, **options)
+    drawn = plot_laws(laws, difference=True, values=values, **options)
+    again = plot_laws(laws, difference=True, **options)
+    assert drawn.artists.keys() == again.artists.keys()
+    for key, mesh in drawn.artists.items():
+        if hasattr(mesh, "get_array") and not key.endswith("colorbar"):
+            assert np.array_equal(mesh.get_array(), again.artists[key].get_array())
+    with pytest.raises(ValueError, match="law_grids"):
+        plot_laws(laws, values=values, mode="shape", resolution=7)
+    job = ("laws", "plot_laws", (laws,), {"difference": True, "values": values, **options})
+    import pickle
+
+    (tmp_path / "job.pkl").write_bytes(pickle.dumps(job))
+    script = (
+        "import pickle, sys; from pathlib import Path\n"
+        "from terradyn.plotting import design\n"
+        "from terradyn.plotting._process import draw_figures\n"
+        "design._warm_up()\n"
+        f"job = pickle.loads(Path({str(tmp_path / 'job.pkl')!r}).read_bytes())\n"
+        f"draw_figures([job], {str(tmp_path)!r})\n"
+        "print('numba' in sys.modules)\n"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=True
+    )
+    assert result.stdout.strip() == "False"
+    assert (tmp_path / "laws.png").stat().st_size > 0

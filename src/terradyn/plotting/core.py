@@ -7,7 +7,7 @@ import numpy as np
 from terradyn.conventions import N_PER_CM3
 from terradyn.plotting import style
 
-__all__ = ["MODES", "draw_body", "force_figure", "law_heatmaps", "plot_laws"]
+__all__ = ["MODES", "draw_body", "force_figure", "law_grids", "law_heatmaps", "plot_laws"]
 
 #: how law heatmaps are scaled: "alpha" in N/cm^3, "shape" divided by each
 #: law's alpha_z(beta = 0, gamma = 90 deg) (dimensionless, so media of any
@@ -20,6 +20,18 @@ def _vertical(material):
     if not np.isfinite(scale) or scale <= 0:
         raise ValueError(f"material: alpha_z(0, 90 deg) is {scale}; mode='shape' divides by it")
     return scale
+
+
+def law_grids(materials, *, mode="alpha", resolution=91):
+    """What :func:`plot_laws` draws, evaluated: beta [deg] (resolution,), gamma
+    [deg] (resolution,) and per material ``(alpha_z, alpha_x)`` on (beta,
+    gamma), in N/cm^3 or divided by alpha_z(0, 90 deg) (``mode``).
+
+    For a figure drawn elsewhere (``plot_laws(..., values=law_grids(...))``):
+    the process that evaluates the laws is the one with their compiled code
+    loaded (the study's figure process then needs no numba).
+    """
+    return _grids(list(materials), mode, resolution)
 
 
 def _grids(materials, mode, resolution):
@@ -55,6 +67,7 @@ def plot_laws(
     limits=None,
     axes=None,
     kind="page",
+    values=None,
 ):
     """Heatmaps of alpha_z (left) and alpha_x (right) of one or more laws, one
     row per law, on one colour scale, gamma on x and beta on y (the powder
@@ -80,6 +93,9 @@ def plot_laws(
         Where to draw; default a new figure.
     kind : {"column", "page", "slide"}
         Figure size and fonts when a new figure is made.
+    values : tuple, optional
+        The laws already evaluated, ``law_grids(materials, mode=mode,
+        resolution=resolution)``; default evaluated here.
 
     Returns
     -------
@@ -97,7 +113,18 @@ def plot_laws(
         if (names is None)
         else list(names)
     )
-    beta, gamma, grids = _grids(materials, mode, resolution)
+    if values is None:
+        beta, gamma, grids = _grids(materials, mode, resolution)
+    else:
+        beta, gamma, grids = values
+        shape = (int(resolution), int(resolution))
+        if len(grids) != len(materials) or any(
+            np.shape(v) != shape for pair in grids for v in pair
+        ):
+            raise ValueError(
+                f"values: expected law_grids of the {len(materials)} materials at resolution "
+                f"{resolution}"
+            )
     rows = len(materials) + (1 if difference else 0)
     grid = style.axes_for(axes, kind=kind, nrows=rows, ncols=2)
     if limits is None:

@@ -41,14 +41,12 @@ def _pyplot():
 
 
 def _warm_up():
-    """What the study's figure process does before its first job: import pyplot
-    and load the compiled Fourier sum that the law figures evaluate (numba's
-    import and its cache, about 1 s of CPU, measured: otherwise paid by the
-    first law figure, on the study's critical path)."""
-    from terradyn import materials
-
+    """What the study's figure process does before its first job: import
+    pyplot (about 0.6 s of CPU).  The study hands its laws' figure the laws
+    already evaluated (:func:`terradyn.plotting.core.law_grids`), so this
+    process loads no compiled code: numba's import and cache cost about 1 s
+    of CPU (measured), which the figure process had paid before."""
     _pyplot()
-    materials.get("li2013-generic").alpha(0.0, 0.0)
 
 
 def save_figure(figure, path, *, dpi=110):

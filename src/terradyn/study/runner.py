@@ -23,6 +23,8 @@ see :mod:`terradyn.io.outputs`).
 
 from __future__ import annotations
 
+import shutil
+import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -36,6 +38,7 @@ from terradyn.design.shape_classes import ClassRule, shape_classes
 from terradyn.design.sweeps import DEFAULT_INTRUSION_ANGLES, SweepSpec, check_folder, sweep
 from terradyn.io.outputs import check_replaceable, output_folder
 from terradyn.plotting._process import FigureProcess, draw_figures
+from terradyn.plotting.core import law_grids
 from terradyn.study.findings import rank_correlation, study_findings, table_classes
 from terradyn.study.report import (
     Block,
@@ -76,6 +79,8 @@ DRAWING_ORDER = (
 )
 #: the figure that ``robustness=True`` adds
 ROBUSTNESS_FIGURE_NAMES = ("winner_blend",)
+#: the figures that need no table (the first of FIGURE_NAMES), queued before the main sweep
+_LAW_FIGURE_NAMES = ("laws",)
 SUMMARY_NAMES = ("summary.md", "report.html")
 #: the study's figure of one intrusion and its force curves used gamma = 70 deg
 CURVE_GAMMA_DEG = 70.0
@@ -181,13 +186,17 @@ def run_study(
     progress : callable, optional
         ``progress(stage, done, total)``; stages are "sweep", "comparison"
         (and "robustness").
-    figure_process : bool
-        Draw the figures in a second process from the end of the main sweep
-        on, while the comparison and third sweeps, the findings and the
-        optimiser run here; then both processes draw what is left
-        (:mod:`terradyn.plotting._process`; the same files).  ``terradyn
-        study`` does; off by default, since a spawned process imports the
-        caller's ``__main__`` module.
+    figure_process : bool or FigureProcess
+        Draw the figures in a second process while the sweeps, the findings
+        and the optimiser run here (the laws' figure from the start, into a
+        temporary folder of the system's until the figures folder exists;
+        the main table's from the end of the main sweep on); then both
+        processes draw what is left (:mod:`terradyn.plotting._process`; the
+        same files).  A :class:`~terradyn.plotting._process.FigureProcess`
+        already started is used and left open for its owner to close
+        (``terradyn study`` starts one first, so that its imports overlap
+        this process's).  Off by default, since a spawned process imports
+        the caller's ``__main__`` module.
 
     Returns
     -------
@@ -225,8 +234,14 @@ def run_study(
             return None
         return lambda done, total: progress(name, done, total)
 
-    drawer = FigureProcess() if figure_process else None  # imports matplotlib meanwhile
+    given = isinstance(figure_process, FigureProcess)
+    drawer = figure_process if given else (FigureProcess() if figure_process else None)
+    # the laws' figure needs no table: queued now, into a folder of the system's (the study
+    # folder must stay as the sweep finds it until the sweep has started it)
+    early = tempfile.TemporaryDirectory(prefix="terradyn-study-") if drawer is not None else None
     try:
+        if drawer is not None:
+            drawer.submit(_law_figure_jobs(main_material, other_material), early.name)
         start = time.perf_counter()
         main = sweep(
             spec, output=directory, workers=workers, scheduler=scheduler, progress=stage("sweep")
@@ -239,9 +254,10 @@ def run_study(
         with output_folder(figure_dir, command="study") as temporary:
             try:
                 figures_start = time.perf_counter()
-                jobs = _figure_jobs(spec, table, other_material, k=k)
+                jobs = _figure_jobs(spec, table, k=k)
                 if drawer is not None:  # drawn there during the rest of the study
                     drawer.submit(_slowest_first(jobs), temporary)
+                jobs = _law_figure_jobs(main_material, other_material) + jobs
                 figures_s = time.perf_counter() - figures_start
 
                 start = time.perf_counter()
@@ -273,6 +289,8 @@ def run_study(
                 else:  # both processes draw what is left
                     drawer.submit(blend_jobs, temporary)
                     drawer.wait()
+                    for name in _LAW_FIGURE_NAMES:  # drawn before the folder existed
+                        shutil.copyfile(Path(early.name) / f"{name}.png", temporary / f"{name}.png")
                 jobs += blend_jobs
                 figures_s += time.perf_counter() - figures_start
             except BaseException:  # stop drawing before the folder is cleaned up
@@ -283,8 +301,10 @@ def run_study(
         paths = {name: figure_dir / f"{name}.png" for name in figure_names if name in drawn}
         timings["figures_s"] = figures_s
     finally:
-        if drawer is not None:
+        if drawer is not None and not given:
             drawer.close()
+        if early is not None:
+            early.cleanup()
 
     blocks = _blocks(
         spec=spec,
@@ -439,12 +459,24 @@ def _slowest_first(jobs):
     return sorted(jobs, key=lambda job: DRAWING_ORDER.index(job[0]))
 
 
-def _figure_jobs(spec, table, other_material, *, k):
-    """The study's figures of the main table (all but ``materials``) as jobs of
-    :mod:`terradyn.plotting._process` (name, plotting function, arguments), in
-    :data:`FIGURE_NAMES` order.  The figures take plain arrays: plotting sits
-    below the study and knows no table."""
-    family, main_material = spec.family, spec.material
+def _law_figure_jobs(main_material, other_material):
+    """The figure of the two laws (``laws``), which needs no table, as a job
+    list; the laws are evaluated here (this process has their compiled code;
+    the figure process then loads none)."""
+    laws, options = [main_material, other_material], {"mode": "shape", "resolution": 61}
+    values = law_grids(laws, **options)
+    jobs = [("laws", "plot_laws", (laws,), {"difference": True, "values": values, **options})]
+    assert tuple(name for name, *_ in jobs) == _LAW_FIGURE_NAMES
+    return jobs
+
+
+def _figure_jobs(spec, table, *, k):
+    """The study's figures of the main table (all but ``laws`` and
+    ``materials``) as jobs of :mod:`terradyn.plotting._process` (name,
+    plotting function, arguments), in :data:`FIGURE_NAMES` order.  The
+    figures take plain arrays: plotting sits below the study and knows no
+    table."""
+    family = spec.family
     gammas_list = [float(g) for g in np.round(spec.intrusion_angles_deg, 9)]
     samples = _sample_shapes(table, family)
     sample_classes = shape_classes(family, family.control_depths(samples))
@@ -460,12 +492,6 @@ def _figure_jobs(spec, table, other_material, *, k):
         for gamma_deg in gammas_list
     }
     jobs = [
-        (
-            "laws",
-            "plot_laws",
-            ([main_material, other_material],),
-            {"mode": "shape", "difference": True, "resolution": 61},
-        ),
         ("sample_shapes", "plot_shapes", (family, samples), {"labels": labels}),
         (
             "intrusion",
@@ -488,7 +514,7 @@ def _figure_jobs(spec, table, other_material, *, k):
         ("stress_vs_area", "plot_stress_vs_area", (columns,), {"rows": rows, "k": k}),
         ("gallery", "plot_gallery", (columns, family), {"rows": rows, "k": k}),
     ]
-    assert tuple(name for name, *_ in jobs) == FIGURE_NAMES[:-1]
+    assert tuple(name for name, *_ in jobs) == FIGURE_NAMES[len(_LAW_FIGURE_NAMES) : -1]
     return jobs
 
 

@@ -61,6 +61,21 @@ def register(subparsers):
 
 
 def run(args):
+    # the figure process first: its imports (matplotlib, the plotting modules) overlap
+    # this process's (the study's modules, about 1 s), and it is ready to draw the laws'
+    # figure while the main sweep runs; stopped at once if the study stops early
+    from terradyn.plotting._process import FigureProcess
+
+    drawer = FigureProcess()
+    try:
+        _run(args, drawer)
+    except BaseException:
+        drawer.abort()
+        raise
+    drawer.close()
+
+
+def _run(args, drawer):
     from terradyn.cli.lawarg import material_input
     from terradyn.design.sweeps import ChunkRecomputedWarning
     from terradyn.io.outputs import check_outputs
@@ -101,7 +116,7 @@ def run(args):
             run_optimizer=not args.no_optimize,
             robustness=args.robustness,
             progress=progress,
-            figure_process=True,  # the figures drawn beside the optimiser
+            figure_process=drawer,  # the figures drawn beside the sweeps and the optimiser
         )
     print(f"wrote {result.table_path}, {result.summary_path}, {result.html_path}")
     print(f"figures: {', '.join(str(p) for p in result.figures.values())}")
