@@ -356,3 +356,19 @@ def test_inertia_warning_suggests_the_option(capsys):
     assert code == 0
     assert "--inertia" in err and "inertia=True" not in err
     assert "inertia=True" not in json.loads(out)["warnings"][0]
+
+
+def test_the_program_entry_point_returns_main_s_code_then_freezes_the_heap(monkeypatch):
+    # the console script and `python -m terradyn` freeze the heap for a quick exit;
+    # main() called from Python does not (the freeze is recorded here, not done)
+    import gc
+
+    from terradyn.cli import main as cli_main
+
+    frozen = []
+    monkeypatch.setattr(gc, "freeze", lambda: frozen.append(True))
+    monkeypatch.setattr(sys, "argv", ["terradyn", "no-such-command"])
+    assert cli_main.entry_point() == 2
+    assert frozen == [True]
+    frozen.clear()
+    assert main(["no-such-command"]) == 2 and frozen == []

@@ -144,3 +144,43 @@ def test_the_laws_figure_drawn_from_evaluated_grids_is_the_same_and_loads_no_num
     )
     assert result.stdout.strip() == "False"
     assert (tmp_path / "laws.png").stat().st_size > 0
+
+
+def test_sweeps_in_a_reused_geometry_block_share_chunks_and_compute_the_same():
+    # the study's three sweeps share each chunk's geometry; the columns are those of
+    # sweeps that build their own, for another material and without shadowing too
+    from terradyn import materials
+    from terradyn.design import sweep_metrics
+    from terradyn.design.families import default_family
+    from terradyn.design.sweep_spec import SweepSpec
+
+    family = default_family()
+    specs = [
+        SweepSpec(family, materials.get("demo-powder"), n_depths=11),
+        SweepSpec(family, materials.get("glass-beads"), n_depths=11),
+        SweepSpec(family, materials.get("demo-powder"), n_depths=11, shadowing=False),
+    ]
+    alone = [sweep_metrics.sweep_chunk(spec, 10, 30)[0] for spec in specs]
+    built = []
+    original = sweep_metrics._chunk_geometry
+
+    def counting(*args):
+        result = original(*args)
+        built.append(result[1])
+        return result
+
+    with sweep_metrics.reused_geometry():
+        sweep_metrics._chunk_geometry = counting
+        try:
+            shared = [sweep_metrics.sweep_chunk(spec, 10, 30)[0] for spec in specs]
+            other_depths = SweepSpec(family, materials.get("demo-powder"), n_depths=21)
+            sweep_metrics.sweep_chunk(other_depths, 10, 30)
+        finally:
+            sweep_metrics._chunk_geometry = original
+    assert built[0] is built[1] is built[2]  # one geometry for the three sweeps
+    assert built[3] is not built[0]  # other depths: built again
+    assert sweep_metrics._REUSED.get() is None  # released with the block
+    for mine, reference in zip(shared, alone, strict=True):
+        assert mine.keys() == reference.keys()
+        for name in mine:
+            assert np.array_equal(mine[name], reference[name], equal_nan=True), name

@@ -2,6 +2,6 @@
 
 import sys
 
-from terradyn.cli.main import main
+from terradyn.cli.main import entry_point
 
-sys.exit(main())
+sys.exit(entry_point())

@@ -44,6 +44,8 @@ processes: :mod:`terradyn.design.sweeps` runs the chunks and stores them.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,7 +64,55 @@ from terradyn.geometry.elements import Elements
 from terradyn.kinematics import direction_from_intrusion_angle
 from terradyn.translation import BAND_INTERVAL, draws_of, term_vertical_scales
 
-__all__ = ["INTERVAL_METRICS", "TERM_BLOCK", "ChunkJob", "chunk_columns", "sweep_chunk"]
+__all__ = [
+    "INTERVAL_METRICS",
+    "TERM_BLOCK",
+    "ChunkJob",
+    "chunk_columns",
+    "reused_geometry",
+    "sweep_chunk",
+]
+
+#: the chunks' geometry kept by :func:`reused_geometry` in this context, or None
+_REUSED = contextvars.ContextVar("terradyn_reused_geometry", default=None)
+
+
+@contextlib.contextmanager
+def reused_geometry():
+    """Within the block, sweeps in this thread build each chunk's geometry once.
+
+    A chunk's elements, section and submersion (:func:`submersion_of`) depend
+    on the family, the shapes and the depths only, not on the material, the
+    angles or the shadowing; sweeps of one family (the study's main,
+    comparison and shadowless sweeps) then share them.  Kept until the block
+    ends, so its memory is the family's geometry at every chunk a sweep in the
+    block ran (about 0.4 MB per 100 shapes of the default family); chunks run
+    by other processes or threads build their own.  The numbers are the same
+    (the same arrays).
+    """
+    token = _REUSED.set({})
+    try:
+        yield
+    finally:
+        _REUSED.reset(token)
+
+
+def _chunk_geometry(family, start, stop, depths):
+    """``(indices, body, section, submersion)`` of shapes ``start .. stop - 1``:
+    built, or taken from :func:`reused_geometry`'s store."""
+    store = _REUSED.get()
+    key = (id(family), int(start), int(stop), np.asarray(depths, dtype=float).tobytes())
+    entry = None if store is None else store.get(key)
+    if entry is not None and entry[0] is family:  # (the family is held: its id stays its own)
+        return entry[1:]
+    indices = np.arange(int(start), int(stop), dtype=np.int64)
+    free = family.control_depths(indices)  # (B, m)
+    body = family.elements_from_depths(free)
+    section = enclosed_area(body)
+    submersion = submersion_of(body, depths)  # the same for every angle
+    if store is not None:
+        store[key] = (family, indices, body, section, submersion)
+    return indices, body, section, submersion
 
 #: shapes per block of the interval columns (memory: about 8 kB per shape and
 #: 1000 draws); a chunk of at most this many shapes reuses its bodies
@@ -148,13 +198,9 @@ def chunk_columns(job, start, stop):
         As :func:`sweep_chunk`.
     """
     family = job.family
-    indices = np.arange(int(start), int(stop), dtype=np.int64)
-    free = family.control_depths(indices)  # (B, m)
-    body = family.elements_from_depths(free)
     depths = job.depths
+    indices, body, section, submersion = _chunk_geometry(family, start, stop, depths)
     bottom = np.arange(body.count) < family.n_elements  # (n,)
-    section = enclosed_area(body)
-    submersion = submersion_of(body, depths)  # the same for every angle
     intervals = None if job.uncertainty is None else _Intervals(job, submersion, len(indices))
     per_gamma = []
     curves = []

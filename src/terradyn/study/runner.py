@@ -23,6 +23,7 @@ see :mod:`terradyn.io.outputs`).
 
 from __future__ import annotations
 
+import contextlib
 import shutil
 import tempfile
 import time
@@ -35,6 +36,7 @@ from terradyn.design.families import FootpadFamily, default_family
 from terradyn.design.optimisation import grid_objective, optimize
 from terradyn.design.ranking import column, pareto_front, rows_at_angle
 from terradyn.design.shape_classes import ClassRule, shape_classes
+from terradyn.design.sweep_metrics import reused_geometry
 from terradyn.design.sweeps import DEFAULT_INTRUSION_ANGLES, SweepSpec, check_folder, sweep
 from terradyn.io.outputs import check_replaceable, output_folder
 from terradyn.plotting._process import FigureProcess, draw_figures
@@ -239,6 +241,9 @@ def run_study(
     # the laws' figure needs no table: queued now, into a folder of the system's (the study
     # folder must stay as the sweep finds it until the sweep has started it)
     early = tempfile.TemporaryDirectory(prefix="terradyn-study-") if drawer is not None else None
+    # the three sweeps of one family share each chunk's geometry (released after the third)
+    reuse = contextlib.ExitStack()
+    reuse.enter_context(reused_geometry())
     try:
         if drawer is not None:
             drawer.submit(_law_figure_jobs(main_material, other_material), early.name)
@@ -267,6 +272,7 @@ def run_study(
                 )  # fmt: skip
                 other_table = other.table
                 shadowless = _shadowless_sweep(spec)
+                reuse.close()
                 timings["sweeps_s"] = sweeps_s + time.perf_counter() - start
 
                 figures_start = time.perf_counter()
@@ -301,6 +307,7 @@ def run_study(
         paths = {name: figure_dir / f"{name}.png" for name in figure_names if name in drawn}
         timings["figures_s"] = figures_s
     finally:
+        reuse.close()
         if drawer is not None and not given:
             drawer.close()
         if early is not None:
