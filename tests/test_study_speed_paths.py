@@ -161,24 +161,33 @@ def test_sweeps_in_a_reused_geometry_block_share_chunks_and_compute_the_same():
         SweepSpec(family, materials.get("demo-powder"), n_depths=11, shadowing=False),
     ]
     alone = [sweep_metrics.sweep_chunk(spec, 10, 30)[0] for spec in specs]
-    built = []
-    original = sweep_metrics._chunk_geometry
+    built, screened = [], []
+    original, screen = sweep_metrics._chunk_geometry, sweep_metrics.screened_translation
 
     def counting(*args):
         result = original(*args)
         built.append(result[1])
         return result
 
+    def counting_screens(*args, **options):
+        screened.append(args[3])  # the direction
+        return screen(*args, **options)
+
     with sweep_metrics.reused_geometry():
         sweep_metrics._chunk_geometry = counting
+        sweep_metrics.screened_translation = counting_screens
         try:
             shared = [sweep_metrics.sweep_chunk(spec, 10, 30)[0] for spec in specs]
             other_depths = SweepSpec(family, materials.get("demo-powder"), n_depths=21)
             sweep_metrics.sweep_chunk(other_depths, 10, 30)
         finally:
             sweep_metrics._chunk_geometry = original
+            sweep_metrics.screened_translation = screen
     assert built[0] is built[1] is built[2]  # one geometry for the three sweeps
     assert built[3] is not built[0]  # other depths: built again
+    angles = len(specs[0].intrusion_angles)
+    # screened once per angle for both shadowed laws, and again for the other geometry
+    assert len(screened) == 2 * angles
     assert sweep_metrics._REUSED.get() is None  # released with the block
     for mine, reference in zip(shared, alone, strict=True):
         assert mine.keys() == reference.keys()

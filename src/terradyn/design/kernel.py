@@ -51,7 +51,7 @@ TERM_METRICS = ("fx_N", "fz_N", "work_J")
 
 
 def translation_force_curves(body, law, direction, depths, *, shadowing=True, submersion=None,
-                             with_active=False):  # fmt: skip
+                             with_active=False, screening=None):  # fmt: skip
     """Net force on every body of a batch at every depth of a translation.
 
     Parameters
@@ -72,6 +72,10 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True, su
     with_active : bool
         Also return the active areas (the areas of the unscreened elements,
         (B, n) [m^2]; they do not depend on the law).
+    screening : callable, optional
+        ``screening(leading) -> screened`` (B, n) for this body and
+        direction, to reuse the screened set across laws; default
+        :func:`~terradyn.shadowing.screened_translation`.
 
     Returns
     -------
@@ -87,9 +91,12 @@ def translation_force_curves(body, law, direction, depths, *, shadowing=True, su
     )
     active = body.areas
     if shadowing:
-        shaded = screened_translation(
-            body.centres, body.normals, body.lengths, direction, leading, closed=body.closed
-        )
+        if screening is None:
+            shaded = screened_translation(
+                body.centres, body.normals, body.lengths, direction, leading, closed=body.closed
+            )
+        else:
+            shaded = screening(leading)
         active = active * ~shaded
     weights = per_depth * active[..., None]  # (B, n, 2)
     if submersion is None:

@@ -62,6 +62,7 @@ from terradyn.design.kernel import (
 from terradyn.design.sweep_spec import SweepSpec
 from terradyn.geometry.elements import Elements
 from terradyn.kinematics import direction_from_intrusion_angle
+from terradyn.shadowing import screened_translation
 from terradyn.translation import BAND_INTERVAL, draws_of, term_vertical_scales
 
 __all__ = [
@@ -83,8 +84,9 @@ def reused_geometry():
 
     A chunk's elements, section and submersion (:func:`submersion_of`) depend
     on the family, the shapes and the depths only, not on the material, the
-    angles or the shadowing; sweeps of one family (the study's main,
-    comparison and shadowless sweeps) then share them.  Kept until the block
+    angles or the shadowing, and its screened set at an angle on its leading
+    set only; sweeps of one family (the study's main, comparison and
+    shadowless sweeps) then share them.  Kept until the block
     ends, so its memory is the family's geometry at every chunk a sweep in the
     block ran (about 0.4 MB per 100 shapes of the default family); chunks run
     by other processes or threads build their own.  The numbers are the same
@@ -95,6 +97,29 @@ def reused_geometry():
         yield
     finally:
         _REUSED.reset(token)
+
+
+def _screening(body, direction):
+    """``screening(leading)`` for :func:`translation_force_curves` that keeps the
+    screened set of ``body`` along ``direction`` per leading set in
+    :func:`reused_geometry`'s store; None outside such a block (the default
+    screening)."""
+    store = _REUSED.get()
+    if store is None:
+        return None
+
+    def screening(leading):
+        key = ("screened", id(body), direction.tobytes(), leading.tobytes())
+        entry = store.get(key)
+        if entry is not None and entry[0] is body:
+            return entry[1]
+        shaded = screened_translation(
+            body.centres, body.normals, body.lengths, direction, leading, closed=body.closed
+        )
+        store[key] = (body, shaded)
+        return shaded
+
+    return screening
 
 
 def _chunk_geometry(family, start, stop, depths):
@@ -214,6 +239,7 @@ def chunk_columns(job, start, stop):
             shadowing=job.shadowing,
             submersion=submersion,
             with_active=True,
+            screening=_screening(body, direction),
         )
         metrics = _angle_metrics(force, heights, body.areas, bottom, depths)
         if intervals is not None:
