@@ -206,6 +206,30 @@ def _point_depth(x, y, z, m, position, height, terrain, grid):
     return terrain_height(wx, wy, height, terrain, grid) - wz
 
 
+@compiled(inline=True)
+def _clipped(body, i, depth, m, position, height, terrain, grid, level):
+    """``(depth, fraction)`` [m, -] of element ``i`` crossing the surface at the
+    pose: :func:`terradyn.clipping.clip_element` on the depths of its corners
+    (below the one ``height`` of a level surface, or below the surface above
+    each corner, :func:`_point_depth`)."""
+    if level:
+        pz = position[2]
+        return clip_element(
+            int(body[i, 8]), body[i, 9], depth,
+            height - (m[2, 0] * body[i, 10] + m[2, 1] * body[i, 11] + m[2, 2] * body[i, 12] + pz),
+            height - (m[2, 0] * body[i, 13] + m[2, 1] * body[i, 14] + m[2, 2] * body[i, 15] + pz),
+            height - (m[2, 0] * body[i, 16] + m[2, 1] * body[i, 17] + m[2, 2] * body[i, 18] + pz),
+            height - (m[2, 0] * body[i, 19] + m[2, 1] * body[i, 20] + m[2, 2] * body[i, 21] + pz),
+        )  # fmt: skip
+    return clip_element(
+        int(body[i, 8]), body[i, 9], depth,
+        _point_depth(body[i, 10], body[i, 11], body[i, 12], m, position, height, terrain, grid),
+        _point_depth(body[i, 13], body[i, 14], body[i, 15], m, position, height, terrain, grid),
+        _point_depth(body[i, 16], body[i, 17], body[i, 18], m, position, height, terrain, grid),
+        _point_depth(body[i, 19], body[i, 20], body[i, 21], m, position, height, terrain, grid),
+    )  # fmt: skip
+
+
 @compiled(
     inputs=("body", "m", "position", "velocity", "omega", "coefficients", "table", "parameters",
             "terrain", "grid", "screened"),
@@ -297,26 +321,8 @@ def _rft3d_pose(
         elif depth <= -reach:  # every corner above
             fraction = 0.0
             depth = 0.0
-        elif level:  # crossing the surface: its submerged part (terradyn.clipping)
-            depth, fraction = clip_element(
-                int(body[i, 8]), body[i, 9], depth,
-                height - (m20 * body[i, 10] + m21 * body[i, 11] + m22 * body[i, 12] + pz),
-                height - (m20 * body[i, 13] + m21 * body[i, 14] + m22 * body[i, 15] + pz),
-                height - (m20 * body[i, 16] + m21 * body[i, 17] + m22 * body[i, 18] + pz),
-                height - (m20 * body[i, 19] + m21 * body[i, 20] + m22 * body[i, 21] + pz),
-            )  # fmt: skip
-        else:
-            depth, fraction = clip_element(
-                int(body[i, 8]), body[i, 9], depth,
-                _point_depth(body[i, 10], body[i, 11], body[i, 12],
-                             m, position, height, terrain, grid),
-                _point_depth(body[i, 13], body[i, 14], body[i, 15],
-                             m, position, height, terrain, grid),
-                _point_depth(body[i, 16], body[i, 17], body[i, 18],
-                             m, position, height, terrain, grid),
-                _point_depth(body[i, 19], body[i, 20], body[i, 21],
-                             m, position, height, terrain, grid),
-            )  # fmt: skip
+        else:  # crossing the surface: its submerged part (terradyn.clipping)
+            depth, fraction = _clipped(body, i, depth, m, position, height, terrain, grid, level)
         submerged = (fraction > 0.0) & (a > 0.0)
         if record:
             submerged_area += a * fraction
@@ -524,30 +530,8 @@ def _states_3d(
                 fraction = 1.0
             elif depth <= -reach:
                 depth, fraction = 0.0, 0.0
-            elif not level:
-                depth, fraction = clip_element(
-                    int(body[i, 8]), body[i, 9], depth,
-                    _point_depth(body[i, 10], body[i, 11], body[i, 12],
-                                 m, p, height, terrain, grid),
-                    _point_depth(body[i, 13], body[i, 14], body[i, 15],
-                                 m, p, height, terrain, grid),
-                    _point_depth(body[i, 16], body[i, 17], body[i, 18],
-                                 m, p, height, terrain, grid),
-                    _point_depth(body[i, 19], body[i, 20], body[i, 21],
-                                 m, p, height, terrain, grid),
-                )  # fmt: skip
             else:
-                depth, fraction = clip_element(
-                    int(body[i, 8]), body[i, 9], depth,
-                    height - (m[2, 0] * body[i, 10] + m[2, 1] * body[i, 11]
-                              + m[2, 2] * body[i, 12] + p[2]),
-                    height - (m[2, 0] * body[i, 13] + m[2, 1] * body[i, 14]
-                              + m[2, 2] * body[i, 15] + p[2]),
-                    height - (m[2, 0] * body[i, 16] + m[2, 1] * body[i, 17]
-                              + m[2, 2] * body[i, 18] + p[2]),
-                    height - (m[2, 0] * body[i, 19] + m[2, 1] * body[i, 20]
-                              + m[2, 2] * body[i, 21] + p[2]),
-                )  # fmt: skip
+                depth, fraction = _clipped(body, i, depth, m, p, height, terrain, grid, level)
             lead = _leads_3d(dot, speed2, closed)
             active = lead & (fraction > 0.0) & (body[i, 6] > 0.0)
             nx, ny, nz, dot = _facing(nx, ny, nz, dot, closed)
