@@ -197,8 +197,8 @@ def run_study(
         same files).  A :class:`~terradyn.plotting._process.FigureProcess`
         already started is used and left open for its owner to close
         (``terradyn study`` starts one first, so that its imports overlap
-        this process's).  Off by default, since a spawned process imports
-        the caller's ``__main__`` module.
+        this process's); a study that fails stops it.  Off by default,
+        since a spawned process imports the caller's ``__main__`` module.
 
     Returns
     -------
@@ -245,8 +245,9 @@ def run_study(
     reuse = contextlib.ExitStack()
     reuse.enter_context(reused_geometry())
     try:
+        law_jobs = _law_figure_jobs(main_material, other_material)
         if drawer is not None:
-            drawer.submit(_law_figure_jobs(main_material, other_material), early.name)
+            drawer.submit(law_jobs, early.name)
         start = time.perf_counter()
         main = sweep(
             spec, output=directory, workers=workers, scheduler=scheduler, progress=stage("sweep")
@@ -262,7 +263,7 @@ def run_study(
                 jobs = _figure_jobs(spec, table, k=k)
                 if drawer is not None:  # drawn there during the rest of the study
                     drawer.submit(_slowest_first(jobs), temporary)
-                jobs = _law_figure_jobs(main_material, other_material) + jobs
+                jobs = law_jobs + jobs
                 figures_s = time.perf_counter() - figures_start
 
                 start = time.perf_counter()
@@ -306,6 +307,10 @@ def run_study(
         drawn = {name for name, *_ in jobs}
         paths = {name: figure_dir / f"{name}.png" for name in figure_names if name in drawn}
         timings["figures_s"] = figures_s
+    except BaseException:  # a study that fails stops its figure jobs (a given process too)
+        if drawer is not None:
+            drawer.abort()
+        raise
     finally:
         reuse.close()
         if drawer is not None and not given:
