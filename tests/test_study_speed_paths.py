@@ -193,3 +193,32 @@ def test_sweeps_in_a_reused_geometry_block_share_chunks_and_compute_the_same():
         assert mine.keys() == reference.keys()
         for name in mine:
             assert np.array_equal(mine[name], reference[name], equal_nan=True), name
+
+
+def test_a_given_figure_process_draws_every_figure_and_is_left_open(
+    monkeypatch, tmp_path, study_family
+):
+    # where no folder of the system's can be made for the laws' figure, it is queued with
+    # the others (drawn ahead and copied in otherwise: the studies of conftest.py); a
+    # FigureProcess the caller started is used and left open for the caller to close
+    import multiprocessing.dummy
+    import tempfile
+
+    from terradyn.study.runner import FIGURE_NAMES, run_study
+
+    def refuse(*args, **kwargs):
+        raise PermissionError("no temporary folder here")
+
+    monkeypatch.setattr(tempfile, "TemporaryDirectory", refuse)
+    with FigureProcess(context=multiprocessing.dummy) as drawer:
+        result = run_study(
+            tmp_path / "out", family=study_family, k=2, run_optimizer=False,
+            figure_process=drawer,
+        )  # fmt: skip
+        assert drawer._process is not None  # still open
+    assert list(result.figures) == list(FIGURE_NAMES)
+    for path in result.figures.values():
+        assert path.stat().st_size > 0
+    assert sorted(p.name for p in (tmp_path / "out" / "figures").glob("*.png")) == sorted(
+        f"{name}.png" for name in FIGURE_NAMES
+    )

@@ -240,13 +240,13 @@ def run_study(
     drawer = figure_process if given else (FigureProcess() if figure_process else None)
     # the laws' figure needs no table: queued now, into a folder of the system's (the study
     # folder must stay as the sweep finds it until the sweep has started it)
-    early = tempfile.TemporaryDirectory(prefix="terradyn-study-") if drawer is not None else None
+    early = _early_folder() if drawer is not None else None
     # the three sweeps of one family share each chunk's geometry (released after the third)
     reuse = contextlib.ExitStack()
     reuse.enter_context(reused_geometry())
     try:
         law_jobs = _law_figure_jobs(main_material, other_material)
-        if drawer is not None:
+        if early is not None:
             drawer.submit(law_jobs, early.name)
         start = time.perf_counter()
         main = sweep(
@@ -260,10 +260,11 @@ def run_study(
         with output_folder(figure_dir, command="study") as temporary:
             try:
                 figures_start = time.perf_counter()
-                jobs = _figure_jobs(spec, table, k=k)
+                table_jobs = _figure_jobs(spec, table, k=k)
                 if drawer is not None:  # drawn there during the rest of the study
-                    drawer.submit(_slowest_first(jobs), temporary)
-                jobs = law_jobs + jobs
+                    queued = table_jobs if early is not None else law_jobs + table_jobs
+                    drawer.submit(_slowest_first(queued), temporary)
+                jobs = law_jobs + table_jobs
                 figures_s = time.perf_counter() - figures_start
 
                 start = time.perf_counter()
@@ -296,7 +297,7 @@ def run_study(
                 else:  # both processes draw what is left
                     drawer.submit(blend_jobs, temporary)
                     drawer.wait()
-                    for name in _LAW_FIGURE_NAMES:  # drawn before the folder existed
+                    for name in _LAW_FIGURE_NAMES if early is not None else ():  # drawn early
                         shutil.copyfile(Path(early.name) / f"{name}.png", temporary / f"{name}.png")
                 jobs += blend_jobs
                 figures_s += time.perf_counter() - figures_start
@@ -469,6 +470,16 @@ def _slowest_first(jobs):
     """``jobs`` in :data:`DRAWING_ORDER` (two processes drawing from one queue
     finish together when the slow figures start first)."""
     return sorted(jobs, key=lambda job: DRAWING_ORDER.index(job[0]))
+
+
+def _early_folder():
+    """A temporary folder of the system's for the figures drawn before the
+    study's folder may hold them, or None where none can be made (they are
+    then queued with the others)."""
+    try:
+        return tempfile.TemporaryDirectory(prefix="terradyn-study-")
+    except OSError:
+        return None
 
 
 def _law_figure_jobs(main_material, other_material):
