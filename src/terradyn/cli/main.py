@@ -172,12 +172,13 @@ def entry_point():
 
     ``gc.freeze()`` moves every object to the collector's permanent
     generation, so the collections the interpreter runs as it shuts down do
-    not walk the heap of numba, matplotlib and pyarrow once more: 0.33-0.48 s
-    of exit became 0.05 s (measured; ``terradyn study`` took 0.5-0.6 s from
-    its last line to its exit).  Nothing is skipped: exit handlers run,
-    files are closed and flushed, and every output was written before (all
-    writes are atomic).  Only here, at the end of a process: :func:`main`
-    called from Python (tests, notebooks) leaves the collector alone.
+    not walk the heap of numba, matplotlib and pyarrow once more: the exit of
+    ``terradyn study`` (from the return of :func:`main` to the end of the
+    process) took 0.52-0.57 s without and 0.06-0.08 s with it (measured, two
+    runs each).  Nothing is skipped: exit handlers run, files are closed and
+    flushed, and every output was written before (all writes are atomic).
+    Only here, at the end of a process: :func:`main` called from Python
+    (tests, notebooks) leaves the collector alone.
     """
     import gc
 

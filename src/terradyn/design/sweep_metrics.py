@@ -86,11 +86,12 @@ def reused_geometry():
     on the family, the shapes and the depths only, not on the material, the
     angles or the shadowing, and its screened set at an angle on its leading
     set only; sweeps of one family (the study's main, comparison and
-    shadowless sweeps) then share them.  Kept until the block
-    ends, so its memory is the family's geometry at every chunk a sweep in the
-    block ran (about 0.4 MB per 100 shapes of the default family); chunks run
-    by other processes or threads build their own.  The numbers are the same
-    (the same arrays).
+    shadowless sweeps) then share them.  Kept until the block ends, so its
+    memory is the geometry of every chunk a sweep in the block ran: 0.83 MB
+    per 100 shapes of the default family at 101 depths (elements 0.47 MB,
+    submersion 0.36 MB; measured on a chunk of 1,000 shapes), about 65 MB for
+    its 7776 shapes.  Chunks run by other processes or threads build their
+    own.  The numbers are the same (the same arrays).
     """
     token = _REUSED.set({})
     try:

@@ -42,7 +42,7 @@ def _pyplot():
 
 def _warm_up():
     """What the study's figure process does before its first job: import
-    pyplot (about 0.6 s of CPU).  The study hands its laws' figure the laws
+    pyplot (about 0.5 s, ``python -X importtime``).  The study hands its laws' figure the laws
     already evaluated (:func:`terradyn.plotting.core.law_grids`), so this
     process loads no compiled code: numba's import and cache cost about 1 s
     of CPU (measured), which the figure process had paid before."""
