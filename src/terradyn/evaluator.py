@@ -359,11 +359,11 @@ def _rft3d_pose(
         work[7, count] = inertia * dot * dot * fraction
         work[8, count] = a
         work[9, count], work[10, count], work[11, count] = ox - lx, oy - ly, oz - lz
-        work[12, count] = 0.0
+        edge = not closed and dot * dot <= _TOLERANCE2 * speed2  # edge-on: both sides
+        work[12, count] = 1.0 if edge else 0.0  # 1: the next column is the other side
         work[13, count] = i
         count += 1
-        if not closed and dot * dot <= _TOLERANCE2 * speed2:  # edge-on: both sides
-            work[12, count - 1] = 1.0  # the law of the next column is the other side's
+        if edge:
             work[0, count], work[1, count], work[2, count] = -nx, -ny, -nz
             work[3, count], work[4, count], work[5, count] = ux, uy, uz
             count += 1
@@ -385,7 +385,8 @@ def _rft3d_pose(
     while j < count:
         sx, sy, sz = law[0, j], law[1, j], law[2, j]
         nx, ny, nz = work[0, j], work[1, j], work[2, j]
-        if work[12, j] != 0.0:  # an edge-on element of an open shell: the mean of its sides
+        edge = work[12, j] != 0.0
+        if edge:  # an edge-on element of an open shell: the mean of its sides
             tx, ty, tz = law[0, j + 1], law[1, j + 1], law[2, j + 1]
             sx, sy, sz = 0.5 * (sx + tx), 0.5 * (sy + ty), 0.5 * (sz + tz)
         effective = work[6, j]
@@ -405,8 +406,16 @@ def _rft3d_pose(
         mx += ry * ez - rz * ey
         my += rz * ex - rx * ez
         mz += rx * ey - ry * ex
-        j += 2 if work[12, j] != 0.0 else 1
+        j += 2 if edge else 1
     return fx, fy, fz, mx, my, mz, submerged_area
+
+
+@compiled
+def _work_tables(count):
+    """The work table (:data:`_WORK_ROWS`, 2 count) and the law's output (3,
+    2 count) of :func:`_rft3d_pose` for a body of ``count`` elements (an
+    edge-on element of an open shell takes two columns)."""
+    return np.empty((_WORK_ROWS, 2 * count)), np.empty((3, 2 * count))
 
 
 @compiled(
@@ -421,8 +430,7 @@ def _pose_batch(
     the only one), surface height ``heights[k]`` (or the only one)."""
     several_bodies, several_heights = bodies.shape[0] > 1, heights.shape[0] > 1
     unused, no_stresses = np.zeros(0, dtype=np.bool_), np.zeros((0, 3))
-    columns = 2 * bodies.shape[1]  # an edge-on element of an open shell takes two
-    work, law = np.empty((_WORK_ROWS, columns)), np.empty((3, columns))
+    work, law = _work_tables(bodies.shape[1])
     record = matrices.shape[0] < 0  # False, as a value: one compile of _rft3d_pose (jit notes)
     for k in range(matrices.shape[0]):
         body = bodies[k] if several_bodies else bodies[0]
@@ -448,8 +456,7 @@ def _pose_steps(
     (k, n) or empty."""
     screening, keep = screened.shape[0] > 0, stresses.shape[0] > 0
     unused, no_stresses = np.zeros(0, dtype=np.bool_), np.zeros((0, 3))
-    columns = 2 * body.shape[0]  # an edge-on element of an open shell takes two
-    work, law = np.empty((_WORK_ROWS, columns)), np.empty((3, columns))
+    work, law = _work_tables(body.shape[0])
     record = matrices.shape[0] >= 0  # True, as a value: one compile of _rft3d_pose (jit notes)
     for k in range(matrices.shape[0]):
         (forces[k, 0], forces[k, 1], forces[k, 2],

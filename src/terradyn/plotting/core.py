@@ -31,11 +31,6 @@ def law_grids(materials, *, mode="alpha", resolution=91):
     the process that evaluates the laws is the one with their compiled code
     loaded (the study's figure process then needs no numba).
     """
-    return _grids(list(materials), mode, resolution)
-
-
-def _grids(materials, mode, resolution):
-    """beta [deg], gamma [deg] and per material (alpha_z, alpha_x) on (beta, gamma)."""
     if mode not in MODES:
         raise ValueError(f"mode: expected one of {list(MODES)}, got {mode!r}")
     if isinstance(resolution, bool) or int(resolution) != resolution or int(resolution) < 2:
@@ -114,7 +109,7 @@ def plot_laws(
         else list(names)
     )
     if values is None:
-        beta, gamma, grids = _grids(materials, mode, resolution)
+        beta, gamma, grids = law_grids(materials, mode=mode, resolution=resolution)
     else:
         beta, gamma, grids = values
         shape = (int(resolution), int(resolution))

@@ -63,16 +63,12 @@ def register(subparsers):
 def run(args):
     # the figure process first: its imports (matplotlib, the plotting modules) overlap
     # this process's (the study's modules, about 1 s), and it is ready to draw the laws'
-    # figure while the main sweep runs; stopped at once if the study stops early
+    # figure while the main sweep runs; stopped at once if the study stops early (leaving
+    # the block on an error terminates it)
     from terradyn.plotting._process import FigureProcess
 
-    drawer = FigureProcess()
-    try:
+    with FigureProcess() as drawer:
         _run(args, drawer)
-    except BaseException:
-        drawer.abort()
-        raise
-    drawer.close()
 
 
 def _run(args, drawer):
